@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Installs what the build and tests need on a fresh machine of this kind, skipping what is there.
+# The recipe is ../shared/toolchain.md: Debian's chromium + chromedriver, wasm-pack, and
+# wasm-bindgen-cli at exactly the version Cargo.lock pins (otherwise wasm-pack tries to download).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+rustup target add wasm32-unknown-unknown >/dev/null
+
+if ! command -v chromium >/dev/null || ! command -v chromedriver >/dev/null; then
+  echo "install: chromium + chromium-driver (Debian)"
+  apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium chromium-driver >/dev/null
+fi
+
+if ! command -v wasm-pack >/dev/null; then
+  echo "install: wasm-pack"
+  cargo install wasm-pack --locked --quiet
+fi
+
+# The lock file is the single source of truth for the wasm-bindgen version.
+want=$(grep -A1 '^name = "wasm-bindgen"$' Cargo.lock | sed -n 's/^version = "\(.*\)"/\1/p' | head -n1)
+want=${want:-0.2.130}
+have=$(wasm-bindgen --version 2>/dev/null | awk '{print $2}' || true)
+if [ "$have" != "$want" ]; then
+  echo "install: wasm-bindgen-cli $want (have: ${have:-none})"
+  # Not --locked: its lock file names a crate version this registry mirror lacks.
+  cargo install wasm-bindgen-cli --version "$want" --force --quiet
+fi

@@ -1,0 +1,101 @@
+//! # courtesy (command line)
+//!
+//! The native front end of Courtesy's planner core: solve PDDL tasks (`plan`), check plans
+//! (`validate`) and benchmark the planner against reference figures (`bench-planner`).
+
+mod bench_planner;
+mod load;
+mod plan_cmd;
+mod validate_cmd;
+
+use clap::{Parser, Subcommand};
+use courtesy_planner::{Algorithm, HeuristicKind, SearchOptions};
+use std::process::ExitCode;
+use std::time::Duration;
+
+const EXIT_CODES: &str = "Exit codes: 0 solved (plan) or valid (validate); 1 input error (unreadable \
+file, PDDL error with file:line:column, bad option); 2 the task is unsolvable; 3 a node or time limit \
+was reached; 4 the plan is invalid.";
+
+/// Courteous anticipatory task planning: the planner core on the command line.
+#[derive(Parser, Debug)]
+#[command(name = "courtesy", version, about, after_help = EXIT_CODES)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Solve a PDDL task and print the plan in IPC format.
+    #[command(after_help = EXIT_CODES)]
+    Plan(plan_cmd::PlanArgs),
+    /// Check a plan against a PDDL domain and problem (lifted semantics, independent of grounding).
+    #[command(after_help = EXIT_CODES)]
+    Validate(validate_cmd::ValidateArgs),
+    /// Time parsing, grounding and search on a suite of IPC instances, against reference figures.
+    BenchPlanner(bench_planner::BenchArgs),
+}
+
+/// Search options shared by commands that plan.
+#[derive(clap::Args, Debug, Clone)]
+pub struct SearchArgs {
+    /// Search algorithm: astar, gbfs (eager greedy) or lazy-gbfs.
+    #[arg(long, default_value = "astar")]
+    pub search: Algorithm,
+    /// Heuristic: ff, add, max or blind. A* with ff is the paper's "ff-astar".
+    #[arg(long, default_value = "ff")]
+    pub heuristic: HeuristicKind,
+    /// Give up after this many expansions.
+    #[arg(long, default_value_t = 5_000_000)]
+    pub max_expansions: u64,
+    /// Give up after this many seconds.
+    #[arg(long, default_value_t = 300.0, value_parser = parse_seconds)]
+    pub time_limit: f64,
+}
+
+fn parse_seconds(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(x) if x > 0.0 && x.is_finite() && x < 1e9 => Ok(x),
+        _ => Err(format!("`{s}` is not a positive number of seconds")),
+    }
+}
+
+impl SearchArgs {
+    /// As library options.
+    pub fn options(&self) -> SearchOptions {
+        SearchOptions {
+            algorithm: self.search,
+            heuristic: self.heuristic,
+            max_expansions: self.max_expansions,
+            time_limit: Some(Duration::from_secs_f64(self.time_limit)),
+            ..SearchOptions::default()
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let json = matches!(&cli.command, Command::Plan(a) if a.json) || matches!(&cli.command, Command::Validate(a) if a.json);
+    let result = match &cli.command {
+        Command::Plan(a) => plan_cmd::run(a),
+        Command::Validate(a) => validate_cmd::run(a),
+        Command::BenchPlanner(a) => bench_planner::run(a),
+    };
+    match result {
+        Ok((out, code)) => {
+            print!("{out}");
+            ExitCode::from(code as u8)
+        }
+        Err(f) => {
+            if json {
+                println!("{}", serde_json::to_string_pretty(&f.json).expect("json"));
+            }
+            eprint!("{}", f.message);
+            if !f.message.ends_with('\n') {
+                eprintln!();
+            }
+            ExitCode::from(f.code as u8)
+        }
+    }
+}

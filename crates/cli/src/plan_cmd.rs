@@ -1,0 +1,85 @@
+//! `courtesy plan`: solve one PDDL task and print the plan.
+
+use crate::load::{exit, load, Failure};
+use courtesy_planner::{plan::write_plan, Grounded, Outcome, SearchOptions};
+use serde_json::json;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Arguments of `plan`.
+#[derive(clap::Args, Debug)]
+pub struct PlanArgs {
+    /// The domain file.
+    #[arg(long)]
+    pub domain: PathBuf,
+    /// The problem file.
+    #[arg(long)]
+    pub problem: PathBuf,
+    #[command(flatten)]
+    pub search: crate::SearchArgs,
+    /// Also write the plan, in IPC format, to this file.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Print one JSON object instead of the plan.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Runs `plan`; returns what to print and the exit code.
+pub fn run(args: &PlanArgs) -> Result<(String, i32), Failure> {
+    let options: SearchOptions = args.search.options();
+    let loaded = load(&args.domain, &args.problem)?;
+    let start = Instant::now();
+    let grounded = Grounded::new(loaded.domain, loaded.problem).map_err(|e| Failure::input(e.to_string()))?;
+    let ground_ms = start.elapsed().as_secs_f64() * 1e3;
+    let result = grounded.search(grounded.init(), grounded.goal(), &options);
+    let task = grounded.task();
+    let s = result.stats;
+    let mut report = json!({
+        "parse_ms": loaded.parse_ms, "ground_ms": ground_ms, "search_ms": s.search_ms,
+        "expanded": s.expanded, "generated": s.generated, "evaluated": s.evaluated,
+        "facts": task.num_facts(), "operators": task.operators.len(),
+    });
+    let (code, human) = match &result.outcome {
+        Outcome::Solved(plan) => {
+            let names = plan.names(task);
+            let text = write_plan(&names, plan.cost, task.has_costs);
+            if let Some(out) = &args.out {
+                std::fs::write(out, &text)
+                    .map_err(|e| Failure::input(format!("cannot write `{}`: {e}", out.display())))?;
+            }
+            report["solved"] = json!(true);
+            report["outcome"] = json!("solved");
+            report["cost"] = json!(plan.cost);
+            report["plan"] = json!(names);
+            (exit::OK, text)
+        }
+        Outcome::Unsolvable => {
+            report["solved"] = json!(false);
+            report["outcome"] = json!("unsolvable");
+            report["error"] = json!({"message": "the task has no plan (search space exhausted)"});
+            (exit::UNSOLVABLE, "; no plan: the search space is exhausted, the task is unsolvable\n".to_string())
+        }
+        Outcome::LimitReached(limit) => {
+            report["solved"] = json!(false);
+            report["outcome"] = json!("limit-reached");
+            report["limit"] = json!(limit);
+            report["error"] = json!({"message": format!("{limit} reached before a plan was found")});
+            (exit::LIMIT, format!("; no plan: {limit} reached after {} expansions\n", s.expanded))
+        }
+    };
+    if args.json {
+        return Ok((serde_json::to_string_pretty(&report).expect("json") + "\n", code));
+    }
+    let summary = format!(
+        "; {} facts, {} operators; parse {:.1} ms, ground {:.1} ms, search {:.1} ms; {} expanded, {} generated\n",
+        task.num_facts(),
+        task.operators.len(),
+        loaded.parse_ms,
+        ground_ms,
+        s.search_ms,
+        s.expanded,
+        s.generated
+    );
+    Ok((human + &summary, code))
+}

@@ -1,0 +1,108 @@
+//! The `courtesy` binary end to end: outputs, JSON fields and exit codes on real files.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn fixtures() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/fixtures")
+}
+
+fn ipc(rel: &str) -> String {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/ipc").join(rel).display().to_string()
+}
+
+fn run(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_courtesy")).args(args).output().unwrap();
+    (out.status.code().unwrap(), String::from_utf8(out.stdout).unwrap(), String::from_utf8(out.stderr).unwrap())
+}
+
+fn kitchen() -> (String, String) {
+    let f = fixtures();
+    (f.join("ok/domain.pddl").display().to_string(), f.join("ok/problem.pddl").display().to_string())
+}
+
+#[test]
+fn plan_prints_an_ipc_plan_and_writes_it() {
+    let (d, p) = kitchen();
+    let out = std::env::temp_dir().join(format!("courtesy-cli-{}.plan", std::process::id()));
+    let (code, stdout, _) = run(&["plan", "--domain", &d, "--problem", &p, "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stdout}");
+    assert!(stdout.contains("(wash mug1)\n") && stdout.contains("; cost = 9 (general cost)"), "{stdout}");
+    let (code, stdout, _) = run(&["validate", "--domain", &d, "--problem", &p, "--plan", out.to_str().unwrap()]);
+    assert_eq!((code, stdout.as_str()), (0, "valid: 5 step(s), cost 9\n"));
+    std::fs::remove_file(out).ok();
+}
+
+#[test]
+fn plan_json_has_the_documented_fields() {
+    let (d, p) = kitchen();
+    let (code, stdout, _) = run(&["plan", "--domain", &d, "--problem", &p, "--json", "--heuristic", "max"]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(v["solved"], true);
+    assert_eq!(v["cost"], 9);
+    assert_eq!(v["plan"][0], "(pick mug1 counter)");
+    for key in ["expanded", "generated", "parse_ms", "ground_ms", "search_ms"] {
+        assert!(v[key].is_number(), "{key} missing in {stdout}");
+    }
+}
+
+#[test]
+fn a_pddl_error_exits_1_with_its_location() {
+    let broken = fixtures().join("broken/undeclared-predicate.pddl").display().to_string();
+    let (_, p) = kitchen();
+    let (code, _, stderr) = run(&["plan", "--domain", &broken, "--problem", &p]);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("undeclared-predicate.pddl:6:56") && stderr.contains("^^^^^^^^"), "{stderr}");
+    let (code, stdout, _) = run(&["plan", "--domain", &broken, "--problem", &p, "--json"]);
+    assert_eq!(code, 1);
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!((v["error"]["line"].as_u64(), v["error"]["column"].as_u64()), (Some(6), Some(56)));
+}
+
+#[test]
+fn a_missing_file_exits_1_naming_it() {
+    let (code, _, stderr) = run(&["plan", "--domain", "/nonexistent/d.pddl", "--problem", "x"]);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("/nonexistent/d.pddl"), "{stderr}");
+}
+
+#[test]
+fn an_unsolvable_task_exits_2() {
+    let f = fixtures();
+    let d = f.join("unsolvable/domain.pddl");
+    let p = f.join("unsolvable/problem.pddl");
+    let (code, stdout, _) = run(&["plan", "--domain", d.to_str().unwrap(), "--problem", p.to_str().unwrap(), "--json"]);
+    assert_eq!(code, 2, "{stdout}");
+    assert!(stdout.contains("\"unsolvable\""));
+}
+
+#[test]
+fn a_limit_exits_3() {
+    let args = ["plan", "--domain", &ipc("blocks/domain.pddl"), "--problem", &ipc("blocks/probBLOCKS-9-0.pddl")];
+    let (code, stdout, _) = run(&[&args[..], &["--heuristic", "blind", "--max-expansions", "10"]].concat());
+    assert_eq!(code, 3, "{stdout}");
+    assert!(stdout.contains("expansion limit"), "{stdout}");
+}
+
+#[test]
+fn an_invalid_plan_exits_4_naming_the_step() {
+    let (d, p) = kitchen();
+    let plan = fixtures().join("plans/precondition.plan").display().to_string();
+    let (code, stdout, _) = run(&["validate", "--domain", &d, "--problem", &p, "--plan", &plan, "--json"]);
+    assert_eq!(code, 4);
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(v["valid"], false);
+    assert_eq!(v["error"]["step"], 3);
+}
+
+#[test]
+fn a_bad_option_value_is_refused() {
+    let (d, p) = kitchen();
+    let (code, _, stderr) = run(&["plan", "--domain", &d, "--problem", &p, "--heuristic", "magic"]);
+    assert_ne!(code, 0);
+    assert!(stderr.contains("unknown heuristic `magic`"), "{stderr}");
+    let (code, _, stderr) = run(&["plan", "--domain", &d, "--problem", &p, "--time-limit", "0"]);
+    assert_ne!(code, 0);
+    assert!(stderr.contains("positive number of seconds"), "{stderr}");
+}

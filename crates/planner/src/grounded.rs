@@ -1,0 +1,107 @@
+//! [`Grounded`]: a task grounded once, then searched from many initial states toward many goals.
+
+use crate::ground::{self, lifted::AtomKey, GroundError};
+use crate::heuristic::RelaxedTask;
+use crate::search::{self, SearchOptions, SearchResult, SuccessorGenerator};
+use crate::state::State;
+use crate::task::{FactId, Goal, Task};
+use courtesy_pddl::{self as pddl, PddlError, Source};
+use rustc_hash::FxHashMap;
+
+/// Why a goal given as PDDL text could not be used.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum GoalError {
+    /// It does not parse or check against the domain and objects.
+    #[error(transparent)]
+    Pddl(#[from] PddlError),
+    /// It is too complex to ground.
+    #[error(transparent)]
+    Ground(#[from] GroundError),
+}
+
+/// A grounded task with everything search needs, built once.
+///
+/// Grounding is the expensive, shared part; proxy tasks of focused sampling and the oracle's
+/// rollouts differ only in initial state and goal, so they all search this one object.
+pub struct Grounded {
+    task: Task,
+    relaxed: RelaxedTask,
+    successors: SuccessorGenerator,
+    universe: ground::lifted::Universe,
+    fact_of: FxHashMap<AtomKey, FactId>,
+    domain: pddl::Domain,
+    problem: pddl::Problem,
+}
+
+impl Grounded {
+    /// Grounds `problem` of `domain`.
+    pub fn new(domain: pddl::Domain, problem: pddl::Problem) -> Result<Grounded, GroundError> {
+        let g = ground::ground_task(&domain, &problem)?;
+        let relaxed = RelaxedTask::new(&g.task);
+        let successors = SuccessorGenerator::new(&g.task);
+        Ok(Grounded {
+            task: g.task,
+            relaxed,
+            successors,
+            universe: g.universe,
+            fact_of: g.fact_of,
+            domain,
+            problem,
+        })
+    }
+
+    /// The grounded task.
+    pub fn task(&self) -> &Task {
+        &self.task
+    }
+
+    /// The lifted domain it was grounded from.
+    pub fn domain(&self) -> &pddl::Domain {
+        &self.domain
+    }
+
+    /// The lifted problem it was grounded from.
+    pub fn problem(&self) -> &pddl::Problem {
+        &self.problem
+    }
+
+    /// The problem's initial state.
+    pub fn init(&self) -> &State {
+        &self.task.init
+    }
+
+    /// The problem's goal.
+    pub fn goal(&self) -> &Goal {
+        &self.task.goal
+    }
+
+    /// The fact written `(pred arg ...)`, if it is a reachable fluent.
+    pub fn fact(&self, atom: &str) -> Option<FactId> {
+        let inner = atom.trim().strip_prefix('(')?.strip_suffix(')')?.to_lowercase();
+        let mut parts = inner.split_whitespace();
+        let pred = *self.universe.predicate_index.get(parts.next()?)?;
+        let mut key = vec![pred];
+        for p in parts {
+            key.push(*self.universe.object_index.get(p)?);
+        }
+        self.fact_of.get(key.as_slice()).copied()
+    }
+
+    /// Grounds a goal written in PDDL over this task's objects, e.g.
+    /// `(exists (?m - mug) (and (filled ?m) (on ?m table)))`. `name` labels errors.
+    pub fn parse_goal(&self, name: &str, text: &str) -> Result<Goal, GoalError> {
+        let src = Source::new(name, text);
+        let cond = pddl::parse_condition(&src, &self.domain, &self.problem)?;
+        Ok(self.ground_goal(&cond)?)
+    }
+
+    /// Grounds a checked goal formula.
+    pub fn ground_goal(&self, cond: &pddl::Condition) -> Result<Goal, GroundError> {
+        ground::ground_goal(&self.universe, &self.fact_of, cond)
+    }
+
+    /// Searches from `init` to `goal`.
+    pub fn search(&self, init: &State, goal: &Goal, options: &SearchOptions) -> SearchResult {
+        search::search(&self.task, &self.relaxed, &self.successors, init, goal, options)
+    }
+}

@@ -1,0 +1,83 @@
+//! h_FF: the cost of a relaxed plan extracted from h_add's best supporters, as Fast Downward
+//! defines it (each operator counted once), and the relaxed plan's applicable operators as
+//! preferred operators.
+
+use super::relaxed::{Combine, RelaxedExploration, RelaxedTask};
+use super::Heuristic;
+use crate::state::State;
+use crate::task::{Cost, FactId, Goal, OpId, Task};
+
+/// The FF heuristic.
+pub struct FF<'t> {
+    task: &'t Task,
+    exploration: RelaxedExploration<'t>,
+    in_plan: Vec<bool>,
+    marked: Vec<bool>,
+    plan: Vec<OpId>,
+    touched: Vec<FactId>,
+    preferred: Vec<OpId>,
+}
+
+impl<'t> FF<'t> {
+    /// For `goal` in `task`.
+    pub fn new(task: &'t Task, relaxed: &'t RelaxedTask, goal: &'t Goal) -> Self {
+        FF {
+            task,
+            exploration: RelaxedExploration::new(relaxed, goal, Combine::Add),
+            in_plan: vec![false; task.operators.len()],
+            marked: vec![false; task.num_facts()],
+            plan: Vec::new(),
+            touched: Vec::new(),
+            preferred: Vec::new(),
+        }
+    }
+}
+
+impl Heuristic for FF<'_> {
+    fn evaluate(&mut self, state: &State) -> Option<Cost> {
+        self.preferred.clear();
+        let goal = self.exploration.goal;
+        if goal.holds(state) {
+            return Some(0);
+        }
+        self.exploration.explore(state);
+        let (alt, _) = self.exploration.best_alternative()?;
+        for &o in &self.plan {
+            self.in_plan[o as usize] = false;
+        }
+        for &f in &self.touched {
+            self.marked[f as usize] = false;
+        }
+        self.plan.clear();
+        self.touched.clear();
+        let relaxed = self.exploration.relaxed;
+        let mut stack: Vec<FactId> = goal.alternatives[alt].pos.clone();
+        let mut h: Cost = 0;
+        while let Some(f) = stack.pop() {
+            if state.has(f) || self.marked[f as usize] {
+                continue;
+            }
+            self.marked[f as usize] = true;
+            self.touched.push(f);
+            let u = self.exploration.reached_by[f as usize];
+            let op = relaxed.op[u as usize];
+            if !self.in_plan[op as usize] {
+                self.in_plan[op as usize] = true;
+                self.plan.push(op);
+                h = h.saturating_add(self.task.operators[op as usize].cost);
+            }
+            stack.extend_from_slice(relaxed.pre_of(u));
+        }
+        for &op in &self.plan {
+            if self.task.operators[op as usize].applicable(state) {
+                self.preferred.push(op);
+            }
+        }
+        self.preferred.sort_unstable();
+        Some(h)
+    }
+
+    fn preferred(&self) -> &[OpId] {
+        &self.preferred
+    }
+}

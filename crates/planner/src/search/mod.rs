@@ -1,0 +1,274 @@
+//! Search: A*, eager and lazy greedy best-first, over one grounded task, from any state to any
+//! goal, under node and time limits. Searches see heuristics only through [`Heuristic`].
+
+mod astar;
+mod gbfs;
+mod lazy;
+mod open;
+mod registry;
+mod successors;
+
+pub use registry::{StateId, StateRegistry};
+pub use successors::SuccessorGenerator;
+
+use crate::heuristic::{Heuristic, HeuristicKind};
+use crate::state::State;
+use crate::task::{Cost, OpId, Task};
+use web_time::{Duration, Instant};
+
+/// The search algorithms on offer.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Algorithm {
+    /// Eager A* (f = g + h). With h_FF this is the paper's "ff-astar".
+    Astar,
+    /// Eager greedy best-first search with preferred operators.
+    Gbfs,
+    /// Lazy greedy best-first search with preferred operators.
+    LazyGbfs,
+}
+
+impl std::str::FromStr for Algorithm {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "astar" => Ok(Algorithm::Astar),
+            "gbfs" => Ok(Algorithm::Gbfs),
+            "lazy-gbfs" | "lazy" => Ok(Algorithm::LazyGbfs),
+            _ => Err(format!("unknown search `{s}` (expected astar, gbfs or lazy-gbfs)")),
+        }
+    }
+}
+
+/// How to search, and when to give up.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SearchOptions {
+    /// The algorithm.
+    pub algorithm: Algorithm,
+    /// The heuristic.
+    pub heuristic: HeuristicKind,
+    /// Give up after expanding this many states.
+    pub max_expansions: u64,
+    /// Give up after registering this many states (bounds memory).
+    pub max_states: u64,
+    /// Give up after this long.
+    pub time_limit: Option<Duration>,
+}
+
+impl Default for SearchOptions {
+    /// ff-astar, one million expansions, ten million states, one minute.
+    fn default() -> Self {
+        SearchOptions {
+            algorithm: Algorithm::Astar,
+            heuristic: HeuristicKind::FF,
+            max_expansions: 1_000_000,
+            max_states: 10_000_000,
+            time_limit: Some(Duration::from_secs(60)),
+        }
+    }
+}
+
+/// Which limit stopped a search.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Limit {
+    /// `max_expansions`.
+    Expansions,
+    /// `max_states`.
+    States,
+    /// `time_limit`.
+    Time,
+}
+
+impl std::fmt::Display for Limit {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Limit::Expansions => "expansion limit",
+            Limit::States => "state limit",
+            Limit::Time => "time limit",
+        })
+    }
+}
+
+/// A sequence of operators and its cost.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct Plan {
+    /// Operator ids, in order.
+    pub ops: Vec<OpId>,
+    /// The sum of their costs.
+    pub cost: Cost,
+}
+
+impl Plan {
+    /// The steps as `(op arg ...)` strings.
+    pub fn names<'t>(&self, task: &'t Task) -> Vec<&'t str> {
+        self.ops.iter().map(|&o| task.operators[o as usize].name.as_str()).collect()
+    }
+
+    /// The state reached by applying the plan from `init`.
+    pub fn end_state(&self, task: &Task, init: &State) -> State {
+        self.ops.iter().fold(init.clone(), |s, &o| task.operators[o as usize].apply(&s))
+    }
+}
+
+/// How a search ended.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Outcome {
+    /// A plan reaching the goal.
+    Solved(Plan),
+    /// The search space was exhausted: no plan exists.
+    Unsolvable,
+    /// A limit stopped the search first.
+    LimitReached(Limit),
+}
+
+/// Counters of one search.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct SearchStats {
+    /// States expanded.
+    pub expanded: u64,
+    /// Successors generated.
+    pub generated: u64,
+    /// Heuristic evaluations.
+    pub evaluated: u64,
+    /// Wall time of the search, in milliseconds.
+    pub search_ms: f64,
+}
+
+/// A search's outcome and counters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SearchResult {
+    /// How it ended.
+    pub outcome: Outcome,
+    /// What it did.
+    pub stats: SearchStats,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Node {
+    parent: StateId,
+    op: OpId,
+    g: Cost,
+    /// The g with which the node was last expanded (A*'s closed marker).
+    closed_at: Option<Cost>,
+}
+
+/// The part of a search every algorithm shares: registry, search tree and counters.
+pub(crate) struct SearchSpace<'t> {
+    task: &'t Task,
+    successors: &'t SuccessorGenerator,
+    registry: StateRegistry,
+    nodes: Vec<Node>,
+    stats: SearchStats,
+}
+
+impl<'t> SearchSpace<'t> {
+    fn root(&mut self, init: &State) -> StateId {
+        let (id, _) = self.registry.insert(init);
+        self.nodes.push(Node { parent: StateId::MAX, op: OpId::MAX, g: 0, closed_at: None });
+        id
+    }
+
+    fn successors(&self, s: &State, out: &mut Vec<OpId>) {
+        self.successors.applicable(self.task, s, out);
+    }
+
+    fn apply(&mut self, s: &State, op: OpId) -> (State, Cost) {
+        self.stats.generated += 1;
+        self.apply_uncounted(s, op)
+    }
+
+    fn apply_uncounted(&self, s: &State, op: OpId) -> (State, Cost) {
+        let o = &self.task.operators[op as usize];
+        (o.apply(s), o.cost)
+    }
+
+    /// Registers `s` as reached from `parent` by `op` with cost `g` (if it is new).
+    fn register(&mut self, s: &State, parent: StateId, op: OpId, g: Cost) -> (StateId, bool) {
+        let (id, new) = self.registry.insert(s);
+        if new {
+            self.nodes.push(Node { parent, op, g, closed_at: None });
+        }
+        (id, new)
+    }
+
+    fn reparent(&mut self, id: StateId, parent: StateId, op: OpId, g: Cost) {
+        let n = &mut self.nodes[id as usize];
+        n.parent = parent;
+        n.op = op;
+        n.g = g;
+    }
+
+    fn plan_to(&self, mut id: StateId) -> Plan {
+        let mut ops = Vec::new();
+        let cost = self.nodes[id as usize].g;
+        while self.nodes[id as usize].parent != StateId::MAX {
+            ops.push(self.nodes[id as usize].op);
+            id = self.nodes[id as usize].parent;
+        }
+        ops.reverse();
+        Plan { ops, cost }
+    }
+}
+
+/// Counts expansions and watches the clock.
+pub(crate) struct Limits {
+    max_expansions: u64,
+    max_states: u64,
+    deadline: Option<Instant>,
+}
+
+impl Limits {
+    /// Counts one expansion; says which limit, if any, is now exceeded.
+    fn expand(&mut self, space: &mut SearchSpace<'_>) -> Option<Limit> {
+        space.stats.expanded += 1;
+        if space.stats.expanded > self.max_expansions {
+            return Some(Limit::Expansions);
+        }
+        if space.registry.len() as u64 > self.max_states {
+            return Some(Limit::States);
+        }
+        // The clock is read every 64 expansions: cheap natively, and in wasm `performance.now()`.
+        if space.stats.expanded % 64 == 0 && self.deadline.is_some_and(|d| Instant::now() >= d) {
+            return Some(Limit::Time);
+        }
+        None
+    }
+}
+
+/// Searches `task` from `init` to `goal`.
+pub fn search(
+    task: &Task,
+    relaxed: &crate::heuristic::RelaxedTask,
+    successors: &SuccessorGenerator,
+    init: &State,
+    goal: &crate::task::Goal,
+    options: &SearchOptions,
+) -> SearchResult {
+    let start = Instant::now();
+    let mut space = SearchSpace {
+        task,
+        successors,
+        registry: StateRegistry::new(init.words().len()),
+        nodes: Vec::new(),
+        stats: SearchStats::default(),
+    };
+    let mut limits = Limits {
+        max_expansions: options.max_expansions,
+        max_states: options.max_states,
+        deadline: options.time_limit.map(|t| start + t),
+    };
+    let outcome = if goal.alternatives.is_empty() {
+        Outcome::Unsolvable
+    } else {
+        let mut h: Box<dyn Heuristic + '_> = options.heuristic.build(task, relaxed, goal);
+        match options.algorithm {
+            Algorithm::Astar => astar::run(&mut space, h.as_mut(), init, goal, &mut limits),
+            Algorithm::Gbfs => gbfs::run(&mut space, h.as_mut(), init, goal, &mut limits),
+            Algorithm::LazyGbfs => lazy::run(&mut space, h.as_mut(), init, goal, &mut limits),
+        }
+    };
+    let mut stats = space.stats;
+    stats.search_ms = start.elapsed().as_secs_f64() * 1e3;
+    SearchResult { outcome, stats }
+}

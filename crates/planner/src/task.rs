@@ -1,0 +1,134 @@
+//! The grounded task: facts, operators and goals as dense indexes, the form search works on.
+
+use crate::state::State;
+
+/// Index of a grounded fact.
+pub type FactId = u32;
+/// Index of a grounded operator.
+pub type OpId = u32;
+/// Plan cost: a non-negative integer, as PDDL action costs are.
+pub type Cost = u64;
+
+/// A conjunction of literals.
+#[derive(Debug, Clone, Default, PartialEq, Eq, Hash)]
+pub struct Conjunction {
+    /// Facts that must hold.
+    pub pos: Vec<FactId>,
+    /// Facts that must not hold.
+    pub neg: Vec<FactId>,
+}
+
+impl Conjunction {
+    /// Whether every literal holds in `s`.
+    #[inline]
+    pub fn holds(&self, s: &State) -> bool {
+        self.pos.iter().all(|&f| s.has(f)) && !self.neg.iter().any(|&f| s.has(f))
+    }
+}
+
+/// A goal in disjunctive normal form: reached when any alternative holds. Existential goals
+/// ("some mug holds milk") become one alternative per witness.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub struct Goal {
+    /// The alternatives; none means the goal is unsatisfiable.
+    pub alternatives: Vec<Conjunction>,
+}
+
+impl Goal {
+    /// The goal that holds when all of `pos` hold.
+    pub fn all_of(pos: Vec<FactId>) -> Goal {
+        Goal { alternatives: vec![Conjunction { pos, neg: Vec::new() }] }
+    }
+
+    /// Whether `s` satisfies the goal.
+    pub fn holds(&self, s: &State) -> bool {
+        self.alternatives.iter().any(|c| c.holds(s))
+    }
+}
+
+/// An effect that fires only when its condition holds in the state the operator is applied in.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ConditionalEffect {
+    /// The condition.
+    pub condition: Conjunction,
+    /// Facts made true.
+    pub add: Vec<FactId>,
+    /// Facts made false.
+    pub del: Vec<FactId>,
+}
+
+/// A grounded action.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Operator {
+    /// `(name arg ...)`, as plans print it.
+    pub name: String,
+    /// The precondition.
+    pub pre: Conjunction,
+    /// Unconditional adds.
+    pub add: Vec<FactId>,
+    /// Unconditional deletes (a fact both added and deleted stays true, as in PDDL).
+    pub del: Vec<FactId>,
+    /// Conditional effects.
+    pub conditional: Vec<ConditionalEffect>,
+    /// Its cost.
+    pub cost: Cost,
+}
+
+impl Operator {
+    /// Whether the operator can be applied in `s`.
+    #[inline]
+    pub fn applicable(&self, s: &State) -> bool {
+        self.pre.holds(s)
+    }
+
+    /// The successor of `s` (which must satisfy the precondition). Conditions are read in `s`;
+    /// deletes happen before adds.
+    pub fn apply(&self, s: &State) -> State {
+        let mut next = s.clone();
+        for &f in &self.del {
+            next.remove(f);
+        }
+        let fired: Vec<&ConditionalEffect> = self.conditional.iter().filter(|c| c.condition.holds(s)).collect();
+        for c in &fired {
+            for &f in &c.del {
+                next.remove(f);
+            }
+        }
+        for &f in &self.add {
+            next.insert(f);
+        }
+        for c in &fired {
+            for &f in &c.add {
+                next.insert(f);
+            }
+        }
+        next
+    }
+}
+
+/// A grounded planning task.
+#[derive(Debug, Clone)]
+pub struct Task {
+    /// Fact names, `(pred arg ...)`, indexed by [`FactId`].
+    pub facts: Vec<String>,
+    /// Operators, indexed by [`OpId`].
+    pub operators: Vec<Operator>,
+    /// The problem's initial state.
+    pub init: State,
+    /// The problem's goal.
+    pub goal: Goal,
+    /// Whether the problem has a `total-cost` metric (otherwise every action costs 1).
+    pub has_costs: bool,
+}
+
+impl Task {
+    /// The number of facts.
+    pub fn num_facts(&self) -> usize {
+        self.facts.len()
+    }
+
+    /// The facts true in `s`, by name.
+    pub fn describe(&self, s: &State) -> Vec<&str> {
+        s.facts().map(|f| self.facts[f as usize].as_str()).collect()
+    }
+}
