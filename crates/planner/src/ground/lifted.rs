@@ -85,8 +85,11 @@ pub struct Universe {
     pub predicate_index: FxHashMap<String, PredId>,
     /// A predicate is static when no action adds or deletes it.
     pub is_static: Vec<bool>,
-    /// True static atoms of the initial state.
+    /// True static atoms of the initial state, for look-ups.
     pub static_atoms: FxHashSet<AtomKey>,
+    /// The same, in the order the problem lists them. Anything whose order reaches the output
+    /// iterates this, never the hash set: hashes differ between 64-bit and wasm32 targets.
+    pub static_init: Vec<AtomKey>,
     /// Fluent atoms of the initial state.
     pub init_fluents: Vec<AtomKey>,
     /// Values of static functions, e.g. road lengths.
@@ -125,6 +128,7 @@ impl Universe {
             predicate_index,
             is_static,
             static_atoms: FxHashSet::default(),
+            static_init: Vec::new(),
             init_fluents: Vec::new(),
             function_values: FxHashMap::default(),
             type_objects,
@@ -133,7 +137,9 @@ impl Universe {
         for atom in &problem.init {
             let key = u.ground_key(atom);
             if u.is_static[key[0] as usize] {
-                u.static_atoms.insert(key);
+                if u.static_atoms.insert(key.clone()) {
+                    u.static_init.push(key);
+                }
             } else if seen.insert(key.clone()) {
                 u.init_fluents.push(key);
             }

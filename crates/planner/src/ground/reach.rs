@@ -239,7 +239,7 @@ pub fn forall(vars: &[(VarId, std::rc::Rc<[ObjId]>)], binding: &mut Vec<ObjId>, 
 /// Runs the fixpoint.
 pub fn reach(u: &Universe, actions: &[LAction]) -> Reachable {
     let mut statics = AtomTable::default();
-    for k in &u.static_atoms {
+    for k in &u.static_init {
         statics.insert(k.clone());
     }
     let mut fluents = AtomTable::default();
