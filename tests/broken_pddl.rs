@@ -29,13 +29,15 @@ fn every_broken_file_fails_with_the_expected_error_and_location() {
     for path in files {
         let src = read(&path);
         let header = |key: &str| src.text.lines().find_map(|l| l.strip_prefix(key)).map(str::trim);
-        let expect = header("; expect:").unwrap_or_else(|| panic!("{} has no `; expect:` line", path.display()));
+        let expect =
+            header("; expect:").unwrap_or_else(|| panic!("{} has no `; expect:` line", path.display()));
         let mut parts = expect.splitn(3, ' ');
         let (k, at, message) = (parts.next().unwrap(), parts.next().unwrap(), parts.next().unwrap_or(""));
         let (line, column) = at.split_once(':').unwrap();
         let result = match header("; problem-of:") {
             Some(domain) => {
-                let d = parse_domain(&read(&dir.join(domain))).expect("the domain of a problem fixture parses");
+                let d =
+                    parse_domain(&read(&dir.join(domain))).expect("the domain of a problem fixture parses");
                 parse_problem(&src, &d).map(|_| ())
             }
             None => parse_domain(&src).map(|_| ()),
@@ -46,7 +48,11 @@ fn every_broken_file_fails_with_the_expected_error_and_location() {
                 let got = (e.kind, e.line.to_string(), e.column.to_string());
                 let want = (kind(k), line.to_string(), column.to_string());
                 if got != want || !e.message.contains(message) {
-                    failures.push(format!("{}:\n  want {want:?} `{message}`\n  got  {got:?} `{}`", path.display(), e.message));
+                    failures.push(format!(
+                        "{}:\n  want {want:?} `{message}`\n  got  {got:?} `{}`",
+                        path.display(),
+                        e.message
+                    ));
                 }
                 assert!(e.to_string().contains(&e.file), "the error names its file");
             }

@@ -45,7 +45,9 @@ fn astar_hmax_finds_the_optimal_cost() {
                 check_plan(&g, &plan.names(g.task()), plan.cost, &what);
                 solved.push(what);
             }
-            Outcome::Unsolvable => panic!("{what}: claims unsolvable, but the optimum is {}", inst.optimal_cost),
+            Outcome::Unsolvable => {
+                panic!("{what}: claims unsolvable, but the optimum is {}", inst.optimal_cost)
+            }
             Outcome::LimitReached(_) => unfinished.push(what),
         }
     }
@@ -74,7 +76,11 @@ fn every_search_and_heuristic_returns_valid_plans() {
                 runs += 1;
                 match g.search(g.init(), g.goal(), &options).outcome {
                     Outcome::Solved(plan) => {
-                        assert!(plan.cost >= inst.optimal_cost, "{what}: cost {} below the optimum", plan.cost);
+                        assert!(
+                            plan.cost >= inst.optimal_cost,
+                            "{what}: cost {} below the optimum",
+                            plan.cost
+                        );
                         check_plan(&g, &plan.names(g.task()), plan.cost, &what);
                         solved += 1;
                     }

@@ -11,7 +11,8 @@ pub fn root() -> PathBuf {
 
 /// Reads a file, panicking with its path: fixtures are part of the repository.
 pub fn read(path: &Path) -> Source {
-    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+    let text =
+        std::fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
     Source::new(path.display().to_string(), text)
 }
 

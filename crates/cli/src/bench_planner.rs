@@ -34,7 +34,8 @@ pub struct BenchArgs {
 }
 
 fn read_csv(path: &Path) -> Result<Vec<HashMap<String, String>>, Failure> {
-    let text = std::fs::read_to_string(path).map_err(|e| Failure::input(format!("cannot read `{}`: {e}", path.display())))?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| Failure::input(format!("cannot read `{}`: {e}", path.display())))?;
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
     Ok(lines
@@ -97,7 +98,8 @@ impl Row {
 fn bench_one(args: &BenchArgs, dir: &Path, inst: &HashMap<String, String>) -> Result<Row, Failure> {
     let field = |k: &str| inst.get(k).cloned().unwrap_or_default();
     let (domain, problem) = (field("domain"), field("problem"));
-    let loaded = load(&dir.join(&domain).join(field("domain_file")), &dir.join(&domain).join(field("problem_file")))?;
+    let loaded =
+        load(&dir.join(&domain).join(field("domain_file")), &dir.join(&domain).join(field("problem_file")))?;
     let (d, p) = (loaded.domain.clone(), loaded.problem.clone());
     let start = Instant::now();
     let grounded = Grounded::new(loaded.domain, loaded.problem).map_err(|e| Failure::input(e.to_string()))?;
@@ -174,7 +176,8 @@ fn table(rows: &[Row]) -> String {
 fn summary(rows: &[Row]) -> String {
     let wall: Vec<f64> = rows.iter().filter_map(Row::wall_ratio).collect();
     let repeat: Vec<f64> = rows.iter().map(|r| r.total_ms() / r.repeat_ms.max(1e-6)).collect();
-    let exp: Vec<f64> = rows.iter().filter_map(|r| Some(r.expansions_per_s() / r.fd_expansions_per_s()?)).collect();
+    let exp: Vec<f64> =
+        rows.iter().filter_map(|r| Some(r.expansions_per_s() / r.fd_expansions_per_s()?)).collect();
     let solved = rows.iter().filter(|r| r.cost.is_some()).count();
     let invalid = rows.iter().filter(|r| r.cost.is_some() && !r.valid).count();
     format!(
@@ -200,7 +203,8 @@ pub fn run(args: &BenchArgs) -> Result<(String, i32), Failure> {
     let reference = read_csv(&args.suite.join("results.csv")).unwrap_or_default();
     let mut rows = Vec::new();
     for inst in &instances {
-        let name = format!("{}/{}", inst.get("domain").map_or("", |s| s), inst.get("problem").map_or("", |s| s));
+        let name =
+            format!("{}/{}", inst.get("domain").map_or("", |s| s), inst.get("problem").map_or("", |s| s));
         if args.filter.as_ref().is_some_and(|f| !name.contains(f.as_str())) {
             continue;
         }
@@ -224,8 +228,10 @@ pub fn run(args: &BenchArgs) -> Result<(String, i32), Failure> {
                 }
             }
         };
-        row.reference =
-            reference.iter().find(|r| r.get("domain") == inst.get("domain") && r.get("problem") == inst.get("problem")).cloned();
+        row.reference = reference
+            .iter()
+            .find(|r| r.get("domain") == inst.get("domain") && r.get("problem") == inst.get("problem"))
+            .cloned();
         eprintln!("{} in {:.1} ms", row.outcome, row.total_ms());
         rows.push(row);
     }
@@ -233,7 +239,8 @@ pub fn run(args: &BenchArgs) -> Result<(String, i32), Failure> {
     let summary = summary(&rows);
     if let Some(path) = &args.markdown {
         let text = format!("{table}\n{}", summary.lines().map(|l| format!("- {l}\n")).collect::<String>());
-        std::fs::write(path, text).map_err(|e| Failure::input(format!("cannot write `{}`: {e}", path.display())))?;
+        std::fs::write(path, text)
+            .map_err(|e| Failure::input(format!("cannot write `{}`: {e}", path.display())))?;
     }
     if let Some(path) = &args.json {
         let items: Vec<_> = rows
@@ -246,7 +253,8 @@ pub fn run(args: &BenchArgs) -> Result<(String, i32), Failure> {
             })
             .collect();
         let text = serde_json::to_string_pretty(&json!({"instances": items})).expect("json");
-        std::fs::write(path, text).map_err(|e| Failure::input(format!("cannot write `{}`: {e}", path.display())))?;
+        std::fs::write(path, text)
+            .map_err(|e| Failure::input(format!("cannot write `{}`: {e}", path.display())))?;
     }
     Ok((format!("{table}\n{summary}"), 0))
 }

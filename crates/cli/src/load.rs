@@ -33,7 +33,11 @@ pub mod exit {
 impl Failure {
     /// An input error.
     pub fn input(message: String) -> Failure {
-        Failure { code: exit::INPUT, json: json!({ "solved": false, "error": { "message": message } }), message }
+        Failure {
+            code: exit::INPUT,
+            json: json!({ "solved": false, "error": { "message": message } }),
+            message,
+        }
     }
 
     fn pddl(e: &PddlError) -> Failure {
@@ -49,9 +53,15 @@ impl Failure {
 
 /// Reads a file, naming it in the error.
 pub fn read(path: &Path) -> Result<Source, Failure> {
-    let text = std::fs::read(path).map_err(|e| Failure::input(format!("cannot read `{}`: {e}", path.display())))?;
-    let text = String::from_utf8(text)
-        .map_err(|e| Failure::input(format!("`{}` is not UTF-8 text (byte {})", path.display(), e.utf8_error().valid_up_to())))?;
+    let text =
+        std::fs::read(path).map_err(|e| Failure::input(format!("cannot read `{}`: {e}", path.display())))?;
+    let text = String::from_utf8(text).map_err(|e| {
+        Failure::input(format!(
+            "`{}` is not UTF-8 text (byte {})",
+            path.display(),
+            e.utf8_error().valid_up_to()
+        ))
+    })?;
     Ok(Source::new(path.display().to_string(), text))
 }
 

@@ -76,7 +76,8 @@ impl SearchArgs {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    let json = matches!(&cli.command, Command::Plan(a) if a.json) || matches!(&cli.command, Command::Validate(a) if a.json);
+    let json = matches!(&cli.command, Command::Plan(a) if a.json)
+        || matches!(&cli.command, Command::Validate(a) if a.json);
     let result = match &cli.command {
         Command::Plan(a) => plan_cmd::run(a),
         Command::Validate(a) => validate_cmd::run(a),

@@ -58,7 +58,10 @@ pub fn run(args: &PlanArgs) -> Result<(String, i32), Failure> {
             report["solved"] = json!(false);
             report["outcome"] = json!("unsolvable");
             report["error"] = json!({"message": "the task has no plan (search space exhausted)"});
-            (exit::UNSOLVABLE, "; no plan: the search space is exhausted, the task is unsolvable\n".to_string())
+            (
+                exit::UNSOLVABLE,
+                "; no plan: the search space is exhausted, the task is unsolvable\n".to_string(),
+            )
         }
         Outcome::LimitReached(limit) => {
             report["solved"] = json!(false);

@@ -47,7 +47,11 @@ pub fn run(args: &ValidateArgs) -> Result<(String, i32), Failure> {
                 | courtesy_planner::validate::ValidationError::Precondition { step, .. }
                 | courtesy_planner::validate::ValidationError::MissingCost { step, .. } => Some(*step),
             };
-            (json!({"valid": false, "error": {"message": e.to_string(), "step": step}}), format!("invalid: {e}\n"), exit::INVALID_PLAN)
+            (
+                json!({"valid": false, "error": {"message": e.to_string(), "step": step}}),
+                format!("invalid: {e}\n"),
+                exit::INVALID_PLAN,
+            )
         }
     };
     if args.json {

@@ -13,7 +13,11 @@ fn ipc(rel: &str) -> String {
 
 fn run(args: &[&str]) -> (i32, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_courtesy")).args(args).output().unwrap();
-    (out.status.code().unwrap(), String::from_utf8(out.stdout).unwrap(), String::from_utf8(out.stderr).unwrap())
+    (
+        out.status.code().unwrap(),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
 }
 
 fn kitchen() -> (String, String) {
@@ -28,7 +32,8 @@ fn plan_prints_an_ipc_plan_and_writes_it() {
     let (code, stdout, _) = run(&["plan", "--domain", &d, "--problem", &p, "--out", out.to_str().unwrap()]);
     assert_eq!(code, 0, "{stdout}");
     assert!(stdout.contains("(wash mug1)\n") && stdout.contains("; cost = 9 (general cost)"), "{stdout}");
-    let (code, stdout, _) = run(&["validate", "--domain", &d, "--problem", &p, "--plan", out.to_str().unwrap()]);
+    let (code, stdout, _) =
+        run(&["validate", "--domain", &d, "--problem", &p, "--plan", out.to_str().unwrap()]);
     assert_eq!((code, stdout.as_str()), (0, "valid: 5 step(s), cost 9\n"));
     std::fs::remove_file(out).ok();
 }
@@ -72,14 +77,16 @@ fn an_unsolvable_task_exits_2() {
     let f = fixtures();
     let d = f.join("unsolvable/domain.pddl");
     let p = f.join("unsolvable/problem.pddl");
-    let (code, stdout, _) = run(&["plan", "--domain", d.to_str().unwrap(), "--problem", p.to_str().unwrap(), "--json"]);
+    let (code, stdout, _) =
+        run(&["plan", "--domain", d.to_str().unwrap(), "--problem", p.to_str().unwrap(), "--json"]);
     assert_eq!(code, 2, "{stdout}");
     assert!(stdout.contains("\"unsolvable\""));
 }
 
 #[test]
 fn a_limit_exits_3() {
-    let args = ["plan", "--domain", &ipc("blocks/domain.pddl"), "--problem", &ipc("blocks/probBLOCKS-9-0.pddl")];
+    let args =
+        ["plan", "--domain", &ipc("blocks/domain.pddl"), "--problem", &ipc("blocks/probBLOCKS-9-0.pddl")];
     let (code, stdout, _) = run(&[&args[..], &["--heuristic", "blind", "--max-expansions", "10"]].concat());
     assert_eq!(code, 3, "{stdout}");
     assert!(stdout.contains("expansion limit"), "{stdout}");

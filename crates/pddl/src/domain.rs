@@ -23,7 +23,8 @@ const UNSUPPORTED: &[&str] = &[
 ];
 
 pub(crate) fn requirement(r: &Reader<'_>, e: &SExpr) -> Result<Vec<Requirement>> {
-    let flag = e.as_atom().ok_or_else(|| r.error(e.span(), ErrorKind::Syntax, "expected a requirement flag"))?;
+    let flag =
+        e.as_atom().ok_or_else(|| r.error(e.span(), ErrorKind::Syntax, "expected a requirement flag"))?;
     use Requirement::*;
     Ok(match flag {
         ":strips" => vec![Strips],
@@ -38,7 +39,11 @@ pub(crate) fn requirement(r: &Reader<'_>, e: &SExpr) -> Result<Vec<Requirement>>
         ":adl" => vec![Adl],
         ":action-costs" => vec![ActionCosts],
         f if UNSUPPORTED.contains(&f) => {
-            return Err(r.error(e.span(), ErrorKind::UnsupportedRequirement, format!("requirement `{f}` is not supported")))
+            return Err(r.error(
+                e.span(),
+                ErrorKind::UnsupportedRequirement,
+                format!("requirement `{f}` is not supported"),
+            ))
         }
         f => return Err(r.error(e.span(), ErrorKind::Syntax, format!("unknown requirement `{f}`"))),
     })
@@ -80,7 +85,11 @@ pub fn parse_domain(src: &Source) -> Result<Domain> {
                 for p in body {
                     let decl = read_signature(&r, &domain, &objects, p)?;
                     if domain.predicate(&decl.name).is_some() {
-                        return Err(r.error(p.span(), ErrorKind::Duplicate, format!("predicate `{}` is declared twice", decl.name)));
+                        return Err(r.error(
+                            p.span(),
+                            ErrorKind::Duplicate,
+                            format!("predicate `{}` is declared twice", decl.name),
+                        ));
                     }
                     domain.predicates.push(PredicateDecl { name: decl.name, params: decl.params });
                 }
@@ -88,18 +97,36 @@ pub fn parse_domain(src: &Source) -> Result<Domain> {
             ":functions" => read_functions(&r, body, &mut domain, &objects)?,
             ":action" => action_exprs.push(section),
             ":derived" => {
-                return Err(r.error(section.span(), ErrorKind::UnsupportedRequirement, "derived predicates (`:derived-predicates`) are not supported"))
+                return Err(r.error(
+                    section.span(),
+                    ErrorKind::UnsupportedRequirement,
+                    "derived predicates (`:derived-predicates`) are not supported",
+                ))
             }
             ":durative-action" => {
-                return Err(r.error(section.span(), ErrorKind::UnsupportedRequirement, "durative actions (`:durative-actions`) are not supported"))
+                return Err(r.error(
+                    section.span(),
+                    ErrorKind::UnsupportedRequirement,
+                    "durative actions (`:durative-actions`) are not supported",
+                ))
             }
-            _ => return Err(r.error(section.span(), ErrorKind::Syntax, format!("unknown domain section `{head}`"))),
+            _ => {
+                return Err(r.error(
+                    section.span(),
+                    ErrorKind::Syntax,
+                    format!("unknown domain section `{head}`"),
+                ))
+            }
         }
     }
     for a in action_exprs {
         let action = read_action(&r, &domain, &objects, a)?;
         if domain.action(&action.name).is_some() {
-            return Err(r.error(a.span(), ErrorKind::Duplicate, format!("action `{}` is declared twice", action.name)));
+            return Err(r.error(
+                a.span(),
+                ErrorKind::Duplicate,
+                format!("action `{}` is declared twice", action.name),
+            ));
         }
         domain.actions.push(action);
     }
@@ -133,7 +160,11 @@ fn read_types(r: &Reader<'_>, body: &[SExpr], domain: &mut Domain) -> Result<()>
     }
     for t in &domain.types {
         if t.parents.iter().any(|p| domain.is_subtype(p, &t.name) && p != "object") {
-            return Err(r.error(body[0].span(), ErrorKind::Syntax, format!("type `{}` is its own supertype", t.name)));
+            return Err(r.error(
+                body[0].span(),
+                ErrorKind::Syntax,
+                format!("type `{}` is its own supertype", t.name),
+            ));
         }
     }
     Ok(())
@@ -161,7 +192,11 @@ pub(crate) fn read_objects(
         }
         if let Some(prev) = known.get(&name) {
             if prev != &types {
-                return Err(r.error(span, ErrorKind::Duplicate, format!("`{name}` is already a constant of type `{}`", prev.join("|"))));
+                return Err(r.error(
+                    span,
+                    ErrorKind::Duplicate,
+                    format!("`{name}` is already a constant of type `{}`", prev.join("|")),
+                ));
             }
             continue;
         }
@@ -170,7 +205,12 @@ pub(crate) fn read_objects(
     Ok(out)
 }
 
-fn read_constants(r: &Reader<'_>, body: &[SExpr], domain: &mut Domain, objects: &mut HashMap<String, TypeList>) -> Result<()> {
+fn read_constants(
+    r: &Reader<'_>,
+    body: &[SExpr],
+    domain: &mut Domain,
+    objects: &mut HashMap<String, TypeList>,
+) -> Result<()> {
     let scope = Scope { r: *r, domain, objects, vars: Vec::new() };
     let consts = read_objects(&scope, body, "constant", &HashMap::new())?;
     for c in &consts {
@@ -185,7 +225,12 @@ struct Signature {
     params: Vec<TypedVar>,
 }
 
-fn read_signature(r: &Reader<'_>, domain: &Domain, objects: &HashMap<String, TypeList>, e: &SExpr) -> Result<Signature> {
+fn read_signature(
+    r: &Reader<'_>,
+    domain: &Domain,
+    objects: &HashMap<String, TypeList>,
+    e: &SExpr,
+) -> Result<Signature> {
     let items = r.list(e, "a declaration such as `(on ?x ?y)`")?;
     let Some(head) = items.first() else {
         return Err(r.error(e.span(), ErrorKind::Syntax, "empty declaration"));
@@ -196,7 +241,12 @@ fn read_signature(r: &Reader<'_>, domain: &Domain, objects: &HashMap<String, Typ
     Ok(Signature { name, params })
 }
 
-fn read_functions(r: &Reader<'_>, body: &[SExpr], domain: &mut Domain, objects: &HashMap<String, TypeList>) -> Result<()> {
+fn read_functions(
+    r: &Reader<'_>,
+    body: &[SExpr],
+    domain: &mut Domain,
+    objects: &HashMap<String, TypeList>,
+) -> Result<()> {
     let mut i = 0;
     while i < body.len() {
         if body[i].as_atom() == Some("-") {
@@ -204,7 +254,11 @@ fn read_functions(r: &Reader<'_>, body: &[SExpr], domain: &mut Domain, objects: 
                 Some("number") => {}
                 _ => {
                     let span = body.get(i + 1).unwrap_or(&body[i]).span();
-                    return Err(r.error(span, ErrorKind::UnsupportedRequirement, "only `number` functions are supported"));
+                    return Err(r.error(
+                        span,
+                        ErrorKind::UnsupportedRequirement,
+                        "only `number` functions are supported",
+                    ));
                 }
             }
             i += 2;
@@ -212,7 +266,11 @@ fn read_functions(r: &Reader<'_>, body: &[SExpr], domain: &mut Domain, objects: 
         }
         let sig = read_signature(r, domain, objects, &body[i])?;
         if domain.functions.iter().any(|f| f.name == sig.name) {
-            return Err(r.error(body[i].span(), ErrorKind::Duplicate, format!("function `{}` is declared twice", sig.name)));
+            return Err(r.error(
+                body[i].span(),
+                ErrorKind::Duplicate,
+                format!("function `{}` is declared twice", sig.name),
+            ));
         }
         domain.functions.push(FunctionDecl { name: sig.name, params: sig.params });
         i += 1;
@@ -220,7 +278,12 @@ fn read_functions(r: &Reader<'_>, body: &[SExpr], domain: &mut Domain, objects: 
     Ok(())
 }
 
-fn read_action(r: &Reader<'_>, domain: &Domain, objects: &HashMap<String, TypeList>, e: &SExpr) -> Result<Action> {
+fn read_action(
+    r: &Reader<'_>,
+    domain: &Domain,
+    objects: &HashMap<String, TypeList>,
+    e: &SExpr,
+) -> Result<Action> {
     let items = r.list(e, "an action")?;
     let name = r.symbol(items.get(1).unwrap_or(e), "an action name")?.to_string();
     let mut scope = Scope { r: *r, domain, objects, vars: Vec::new() };
@@ -246,7 +309,14 @@ fn read_action(r: &Reader<'_>, domain: &Domain, objects: &HashMap<String, TypeLi
             }
             ":effect" => effect = scope.effect(value)?,
             _ => {
-                return Err(r.error(items[i].span(), ErrorKind::Syntax, format!("expected `:parameters`, `:precondition` or `:effect`, found `{}`", r.src.slice(items[i].span()))))
+                return Err(r.error(
+                    items[i].span(),
+                    ErrorKind::Syntax,
+                    format!(
+                        "expected `:parameters`, `:precondition` or `:effect`, found `{}`",
+                        r.src.slice(items[i].span())
+                    ),
+                ))
             }
         }
         i += 2;

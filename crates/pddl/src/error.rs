@@ -25,9 +25,21 @@ pub enum ErrorKind {
 }
 
 /// A located PDDL error. `Display` prints `file:line:col: message`; [`PddlError::render`] adds
-/// the source line with the offending text underlined.
+/// the source line with the offending text underlined. Its fields are those of [`ErrorDetails`],
+/// boxed so that `Result`s stay small.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-pub struct PddlError {
+pub struct PddlError(Box<ErrorDetails>);
+
+impl std::ops::Deref for PddlError {
+    type Target = ErrorDetails;
+    fn deref(&self) -> &ErrorDetails {
+        &self.0
+    }
+}
+
+/// What a [`PddlError`] says.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ErrorDetails {
     /// The category.
     pub kind: ErrorKind,
     /// What is wrong, for a person.
@@ -51,7 +63,7 @@ impl PddlError {
         let full = source.slice(span);
         let first_line = full.lines().next().unwrap_or("");
         let text: String = first_line.chars().take(80).collect();
-        PddlError {
+        PddlError(Box::new(ErrorDetails {
             kind,
             message: message.into(),
             file: source.name.clone(),
@@ -60,7 +72,7 @@ impl PddlError {
             width: text.chars().count().max(1),
             text,
             source_line: source.line_text(line).to_string(),
-        }
+        }))
     }
 
     /// A multi-line, rustc-style report: message, location, the line, a caret under the text.
@@ -105,7 +117,12 @@ mod tests {
     #[test]
     fn render_underlines_the_offending_text() {
         let src = Source::new("d.pddl", "(define\n  (holdingg ?x))");
-        let e = PddlError::at(&src, Span { start: 11, end: 19 }, ErrorKind::Undeclared, "undeclared predicate `holdingg`");
+        let e = PddlError::at(
+            &src,
+            Span { start: 11, end: 19 },
+            ErrorKind::Undeclared,
+            "undeclared predicate `holdingg`",
+        );
         assert_eq!((e.line, e.column), (2, 4));
         assert_eq!(e.text, "holdingg");
         let r = e.render();

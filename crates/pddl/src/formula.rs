@@ -40,7 +40,11 @@ impl Scope<'_> {
         let mut out: Vec<TypedVar> = Vec::new();
         for (name, span, ty) in list {
             if distinct && out.iter().any(|v| v.name == name) {
-                return Err(self.r.error(span, ErrorKind::Duplicate, format!("variable `{name}` is declared twice")));
+                return Err(self.r.error(
+                    span,
+                    ErrorKind::Duplicate,
+                    format!("variable `{name}` is declared twice"),
+                ));
             }
             let types = match ty {
                 Some((types, tspan)) => {
@@ -64,17 +68,27 @@ impl Scope<'_> {
 
     fn term(&self, e: &SExpr) -> Result<(Term, TypeList)> {
         let SExpr::Atom(t, span) = e else {
-            return Err(self.r.error(e.span(), ErrorKind::Syntax, "expected a variable or an object, found a list"));
+            return Err(self.r.error(
+                e.span(),
+                ErrorKind::Syntax,
+                "expected a variable or an object, found a list",
+            ));
         };
         if t.starts_with('?') {
             match self.vars.iter().rev().find(|(v, _)| v == t) {
                 Some((_, types)) => Ok((Term::Var(t.clone()), types.clone())),
-                None => Err(self.r.error(*span, ErrorKind::Undeclared, format!("variable `{t}` is not in scope"))),
+                None => {
+                    Err(self.r.error(*span, ErrorKind::Undeclared, format!("variable `{t}` is not in scope")))
+                }
             }
         } else {
             match self.objects.get(t) {
                 Some(types) => Ok((Term::Object(t.clone()), types.clone())),
-                None => Err(self.r.error(*span, ErrorKind::Undeclared, format!("undeclared object or constant `{t}`"))),
+                None => Err(self.r.error(
+                    *span,
+                    ErrorKind::Undeclared,
+                    format!("undeclared object or constant `{t}`"),
+                )),
             }
         }
     }
@@ -87,7 +101,11 @@ impl Scope<'_> {
         };
         let name = self.r.symbol(head, "a predicate name")?;
         let Some(decl) = self.domain.predicate(name) else {
-            return Err(self.r.error(head.span(), ErrorKind::Undeclared, format!("undeclared predicate `{name}`")));
+            return Err(self.r.error(
+                head.span(),
+                ErrorKind::Undeclared,
+                format!("undeclared predicate `{name}`"),
+            ));
         };
         let args = &items[1..];
         if args.len() != decl.params.len() {
@@ -103,13 +121,19 @@ impl Scope<'_> {
             let ok = match term {
                 Term::Object(_) => self.domain.fits(&types, &param.types),
                 // A variable may be narrower or wider than the slot; only unrelated types are wrong.
-                Term::Var(_) => self.domain.fits(&types, &param.types) || self.domain.fits(&param.types, &types),
+                Term::Var(_) => {
+                    self.domain.fits(&types, &param.types) || self.domain.fits(&param.types, &types)
+                }
             };
             if !ok {
                 return Err(self.r.error(
                     arg.span(),
                     ErrorKind::TypeMismatch,
-                    format!("`{term}` is of type `{}` but `{name}` expects `{}` here", types.join("|"), param.types.join("|")),
+                    format!(
+                        "`{term}` is of type `{}` but `{name}` expects `{}` here",
+                        types.join("|"),
+                        param.types.join("|")
+                    ),
                 ));
             }
             terms.push(term);
@@ -227,7 +251,11 @@ impl Scope<'_> {
             SExpr::List(f, span) => {
                 let name = self.r.symbol(f.first().unwrap_or(&items[2]), "a function name")?;
                 let Some(decl) = self.domain.functions.iter().find(|d| d.name == name) else {
-                    return Err(self.r.error(*span, ErrorKind::Undeclared, format!("undeclared function `{name}`")));
+                    return Err(self.r.error(
+                        *span,
+                        ErrorKind::Undeclared,
+                        format!("undeclared function `{name}`"),
+                    ));
                 };
                 if f.len() - 1 != decl.params.len() {
                     return Err(self.r.error(

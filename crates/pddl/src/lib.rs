@@ -27,16 +27,13 @@ mod source;
 
 pub use ast::*;
 pub use domain::parse_domain;
-pub use error::{ErrorKind, PddlError, Result};
+pub use error::{ErrorDetails, ErrorKind, PddlError, Result};
 pub use problem::parse_problem;
 pub use source::{Source, Span};
 
 /// Parses a ground formula (a goal, say) over `problem`'s objects, e.g. `(and (on a b) (clear a))`.
 pub fn parse_condition(src: &Source, domain: &Domain, problem: &Problem) -> Result<Condition> {
-    let objects = problem
-        .all_objects(domain)
-        .map(|o| (o.name.clone(), o.types.clone()))
-        .collect();
+    let objects = problem.all_objects(domain).map(|o| (o.name.clone(), o.types.clone())).collect();
     let expr = sexpr::parse_one(src)?;
     let mut scope = formula::Scope { r: reader::Reader { src }, domain, objects: &objects, vars: Vec::new() };
     scope.condition(&expr)

@@ -39,7 +39,11 @@ pub fn parse_problem(src: &Source, domain: &Domain) -> Result<Problem> {
             ":domain" => {
                 let d = r.symbol(body.first().unwrap_or(section), "a domain name")?;
                 if d != domain.name {
-                    return Err(r.error(section.span(), ErrorKind::Syntax, format!("problem is for domain `{d}`, but the domain given is `{}`", domain.name)));
+                    return Err(r.error(
+                        section.span(),
+                        ErrorKind::Syntax,
+                        format!("problem is for domain `{d}`, but the domain given is `{}`", domain.name),
+                    ));
                 }
                 problem.domain_name = d.to_string();
             }
@@ -64,7 +68,9 @@ pub fn parse_problem(src: &Source, domain: &Domain) -> Result<Problem> {
             }
             ":goal" => {
                 let mut scope = Scope { r, domain, objects: &objects, vars: Vec::new() };
-                let g = body.first().ok_or_else(|| r.error(section.span(), ErrorKind::Syntax, "`(:goal CONDITION)`"))?;
+                let g = body
+                    .first()
+                    .ok_or_else(|| r.error(section.span(), ErrorKind::Syntax, "`(:goal CONDITION)`"))?;
                 problem.goal = scope.condition(g)?;
                 seen_goal = true;
             }
@@ -73,11 +79,21 @@ pub fn parse_problem(src: &Source, domain: &Domain) -> Result<Problem> {
                     && body[0].as_atom() == Some("minimize")
                     && body[1].head() == Some("total-cost");
                 if !ok {
-                    return Err(r.error(section.span(), ErrorKind::UnsupportedRequirement, "only `(:metric minimize (total-cost))` is supported"));
+                    return Err(r.error(
+                        section.span(),
+                        ErrorKind::UnsupportedRequirement,
+                        "only `(:metric minimize (total-cost))` is supported",
+                    ));
                 }
                 problem.metric = Metric::MinimizeTotalCost;
             }
-            _ => return Err(r.error(section.span(), ErrorKind::Syntax, format!("unknown problem section `{head}`"))),
+            _ => {
+                return Err(r.error(
+                    section.span(),
+                    ErrorKind::Syntax,
+                    format!("unknown problem section `{head}`"),
+                ))
+            }
         }
     }
     if !seen_goal {
@@ -97,20 +113,33 @@ fn read_init_fact(scope: &Scope<'_>, fact: &SExpr, problem: &mut Problem) -> Res
             let fitems = r.list(f, "a function term")?;
             let fname = r.symbol(fitems.first().unwrap_or(f), "a function name")?;
             let Some(decl) = scope.domain.functions.iter().find(|d| d.name == fname) else {
-                return Err(r.error(f.span(), ErrorKind::Undeclared, format!("undeclared function `{fname}`")));
+                return Err(r.error(
+                    f.span(),
+                    ErrorKind::Undeclared,
+                    format!("undeclared function `{fname}`"),
+                ));
             };
             if fitems.len() - 1 != decl.params.len() {
-                return Err(r.error(f.span(), ErrorKind::Arity, format!("`{fname}` takes {} argument(s), {} given", decl.params.len(), fitems.len() - 1)));
+                return Err(r.error(
+                    f.span(),
+                    ErrorKind::Arity,
+                    format!("`{fname}` takes {} argument(s), {} given", decl.params.len(), fitems.len() - 1),
+                ));
             }
             let mut args = Vec::new();
             for a in &fitems[1..] {
                 let name = r.symbol(a, "an object")?;
                 if !scope.objects.contains_key(name) {
-                    return Err(r.error(a.span(), ErrorKind::Undeclared, format!("undeclared object `{name}`")));
+                    return Err(r.error(
+                        a.span(),
+                        ErrorKind::Undeclared,
+                        format!("undeclared object `{name}`"),
+                    ));
                 }
                 args.push(name.to_string());
             }
-            let text = v.as_atom().ok_or_else(|| r.error(v.span(), ErrorKind::Syntax, "expected a number"))?;
+            let text =
+                v.as_atom().ok_or_else(|| r.error(v.span(), ErrorKind::Syntax, "expected a number"))?;
             let value = r.cost_number(text, v.span())?;
             problem.function_values.push(FunctionValue { function: fname.to_string(), args, value });
         }

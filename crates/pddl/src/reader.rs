@@ -5,6 +5,9 @@ use crate::error::{ErrorKind, PddlError, Result};
 use crate::sexpr::SExpr;
 use crate::source::{Source, Span};
 
+/// A name, where it is written, and its type with where that is written (if it has one).
+pub(crate) type TypedName = (String, Span, Option<(TypeList, Span)>);
+
 /// A reader over one source: turns shape mismatches into located errors.
 #[derive(Clone, Copy)]
 pub(crate) struct Reader<'s> {
@@ -19,7 +22,9 @@ impl<'s> Reader<'s> {
     pub fn list<'e>(&self, e: &'e SExpr, what: &str) -> Result<&'e [SExpr]> {
         match e {
             SExpr::List(items, _) => Ok(items),
-            SExpr::Atom(_, span) => Err(self.error(*span, ErrorKind::Syntax, format!("expected {what} in parentheses"))),
+            SExpr::Atom(_, span) => {
+                Err(self.error(*span, ErrorKind::Syntax, format!("expected {what} in parentheses")))
+            }
         }
     }
 
@@ -29,7 +34,9 @@ impl<'s> Reader<'s> {
                 Err(self.error(*span, ErrorKind::Syntax, format!("expected {what}, found `{t}`")))
             }
             SExpr::Atom(t, _) => Ok(t),
-            SExpr::List(_, span) => Err(self.error(*span, ErrorKind::Syntax, format!("expected {what}, found a list"))),
+            SExpr::List(_, span) => {
+                Err(self.error(*span, ErrorKind::Syntax, format!("expected {what}, found a list")))
+            }
         }
     }
 
@@ -56,7 +63,11 @@ impl<'s> Reader<'s> {
             SExpr::List(items, span) => {
                 let ok = items.len() >= 2 && items[0].as_atom() == Some("either");
                 if !ok {
-                    return Err(self.error(*span, ErrorKind::Syntax, "expected a type name or `(either t1 t2 ...)`"));
+                    return Err(self.error(
+                        *span,
+                        ErrorKind::Syntax,
+                        "expected a type name or `(either t1 t2 ...)`",
+                    ));
                 }
                 let types = items[1..].iter().map(|t| self.symbol(t, "a type name").map(str::to_string));
                 Ok((types.collect::<Result<_>>()?, *span))
@@ -70,17 +81,25 @@ impl<'s> Reader<'s> {
         &self,
         items: &'e [SExpr],
         mut name: impl FnMut(&'e SExpr) -> Result<&'e str>,
-    ) -> Result<Vec<(String, Span, Option<(TypeList, Span)>)>> {
+    ) -> Result<Vec<TypedName>> {
         let mut out = Vec::new();
         let mut pending: Vec<(String, Span)> = Vec::new();
         let mut i = 0;
         while i < items.len() {
             if items[i].as_atom() == Some("-") {
                 let Some(t) = items.get(i + 1) else {
-                    return Err(self.error(items[i].span(), ErrorKind::Syntax, "`-` must be followed by a type"));
+                    return Err(self.error(
+                        items[i].span(),
+                        ErrorKind::Syntax,
+                        "`-` must be followed by a type",
+                    ));
                 };
                 if pending.is_empty() {
-                    return Err(self.error(items[i].span(), ErrorKind::Syntax, "`-` with no names before it"));
+                    return Err(self.error(
+                        items[i].span(),
+                        ErrorKind::Syntax,
+                        "`-` with no names before it",
+                    ));
                 }
                 let ty = self.type_spec(t)?;
                 out.extend(pending.drain(..).map(|(n, s)| (n, s, Some(ty.clone()))));
@@ -101,7 +120,11 @@ impl<'s> Reader<'s> {
         }
         match text.parse::<f64>() {
             Ok(x) if x >= 0.0 && x.fract() == 0.0 && x < 1e18 => Ok(x as u64),
-            Ok(_) => Err(self.error(span, ErrorKind::Value, format!("`{text}`: action costs must be non-negative integers"))),
+            Ok(_) => Err(self.error(
+                span,
+                ErrorKind::Value,
+                format!("`{text}`: action costs must be non-negative integers"),
+            )),
             Err(_) => Err(self.error(span, ErrorKind::Syntax, format!("expected a number, found `{text}`"))),
         }
     }

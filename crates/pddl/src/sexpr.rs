@@ -74,14 +74,24 @@ pub fn parse_one(source: &Source) -> Result<SExpr> {
             chars.next();
             if stack.len() >= MAX_DEPTH {
                 let span = Span { start: i, end: i + 1 };
-                return Err(PddlError::at(source, span, ErrorKind::Syntax, format!("nesting deeper than {MAX_DEPTH} levels")));
+                return Err(PddlError::at(
+                    source,
+                    span,
+                    ErrorKind::Syntax,
+                    format!("nesting deeper than {MAX_DEPTH} levels"),
+                ));
             }
             stack.push((Vec::new(), i));
         } else if c == ')' {
             chars.next();
             let Some((items, start)) = stack.pop() else {
                 let span = Span { start: i, end: i + 1 };
-                return Err(PddlError::at(source, span, ErrorKind::UnbalancedParens, "`)` without a matching `(`"));
+                return Err(PddlError::at(
+                    source,
+                    span,
+                    ErrorKind::UnbalancedParens,
+                    "`)` without a matching `(`",
+                ));
             };
             let list = SExpr::List(items, Span { start, end: i + 1 });
             match stack.last_mut() {
@@ -103,7 +113,12 @@ pub fn parse_one(source: &Source) -> Result<SExpr> {
             match stack.last_mut() {
                 Some((parent, _)) => parent.push(atom),
                 None => {
-                    return Err(PddlError::at(source, span, ErrorKind::Syntax, "expected `(` to start a PDDL definition"));
+                    return Err(PddlError::at(
+                        source,
+                        span,
+                        ErrorKind::Syntax,
+                        "expected `(` to start a PDDL definition",
+                    ));
                 }
             }
         }
@@ -113,7 +128,12 @@ pub fn parse_one(source: &Source) -> Result<SExpr> {
         return Err(PddlError::at(source, span, ErrorKind::UnbalancedParens, "`(` is never closed"));
     }
     done.ok_or_else(|| {
-        PddlError::at(source, Span { start: 0, end: 0 }, ErrorKind::Syntax, "empty input: expected `(define ...)`")
+        PddlError::at(
+            source,
+            Span { start: 0, end: 0 },
+            ErrorKind::Syntax,
+            "empty input: expected `(define ...)`",
+        )
     })
 }
 

@@ -88,7 +88,8 @@ impl Operator {
         for &f in &self.del {
             next.remove(f);
         }
-        let fired: Vec<&ConditionalEffect> = self.conditional.iter().filter(|c| c.condition.holds(s)).collect();
+        let fired: Vec<&ConditionalEffect> =
+            self.conditional.iter().filter(|c| c.condition.holds(s)).collect();
         for c in &fired {
             for &f in &c.del {
                 next.remove(f);

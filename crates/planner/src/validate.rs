@@ -115,8 +115,12 @@ fn show(a: &GroundAtom) -> String {
 
 impl World<'_> {
     fn objects_of(&self, types: &[String]) -> Vec<String> {
-        let mut v: Vec<String> =
-            self.objects.iter().filter(|(_, t)| self.domain.fits(t, types)).map(|(o, _)| o.to_string()).collect();
+        let mut v: Vec<String> = self
+            .objects
+            .iter()
+            .filter(|(_, t)| self.domain.fits(t, types))
+            .map(|(o, _)| o.to_string())
+            .collect();
         v.sort();
         v
     }
@@ -159,13 +163,17 @@ impl World<'_> {
         match c {
             Condition::Bool(_) => "`(or)` never holds".into(),
             Condition::Atom(a) => format!("`{}` is false", show(&ground(a, env))),
-            Condition::Equal(a, b, _) => format!("`{}` and `{}` are different objects", resolve(a, env), resolve(b, env)),
+            Condition::Equal(a, b, _) => {
+                format!("`{}` and `{}` are different objects", resolve(a, env), resolve(b, env))
+            }
             Condition::Not(inner) => match inner.as_ref() {
                 Condition::Atom(a) => format!("`{}` is true", show(&ground(a, env))),
                 Condition::Equal(a, _, _) => format!("`{}` equals itself", resolve(a, env)),
                 _ => "a negated condition holds".into(),
             },
-            Condition::And(cs) => cs.iter().find(|c| !self.holds(c, env)).map(|c| self.why_not(c, env)).unwrap_or_default(),
+            Condition::And(cs) => {
+                cs.iter().find(|c| !self.holds(c, env)).map(|c| self.why_not(c, env)).unwrap_or_default()
+            }
             Condition::Or(cs) => {
                 let first = cs.first().map(|c| self.why_not(c, env)).unwrap_or_default();
                 format!("none of the {} alternatives of an `or` holds (the first: {first})", cs.len())
@@ -176,7 +184,8 @@ impl World<'_> {
                 format!("no choice of {} satisfies an `exists`", names.join(" "))
             }
             Condition::Forall(vs, c) => {
-                let failing = self.assignments(vs, env).into_iter().find(|e| !self.holds(c, e)).unwrap_or_default();
+                let failing =
+                    self.assignments(vs, env).into_iter().find(|e| !self.holds(c, e)).unwrap_or_default();
                 let bound: Vec<String> =
                     failing.iter().skip(env.len()).map(|(v, o)| format!("{v} = {o}")).collect();
                 format!("`forall` fails for {}: {}", bound.join(", "), self.why_not(c, &failing))
@@ -185,7 +194,14 @@ impl World<'_> {
     }
 
     /// Collects the effect's adds and deletes, and its cost terms, in the current state.
-    fn effects(&self, e: &Effect, env: &Env, adds: &mut Vec<GroundAtom>, dels: &mut Vec<GroundAtom>, costs: &mut Vec<(CostExpr, Env)>) {
+    fn effects(
+        &self,
+        e: &Effect,
+        env: &Env,
+        adds: &mut Vec<GroundAtom>,
+        dels: &mut Vec<GroundAtom>,
+        costs: &mut Vec<(CostExpr, Env)>,
+    ) {
         match e {
             Effect::And(es) => es.iter().for_each(|e| self.effects(e, env, adds, dels, costs)),
             Effect::Add(a) => adds.push(ground(a, env)),
@@ -209,21 +225,32 @@ impl World<'_> {
 pub fn validate(domain: &Domain, problem: &Problem, plan: &[PlanStep]) -> Result<u64, ValidationError> {
     let (cost, world) = execute(domain, problem, plan)?;
     if !world.holds(&problem.goal, &Vec::new()) {
-        return Err(ValidationError::Goal { steps: plan.len(), why: world.why_not(&problem.goal, &Vec::new()) });
+        return Err(ValidationError::Goal {
+            steps: plan.len(),
+            why: world.why_not(&problem.goal, &Vec::new()),
+        });
     }
     Ok(cost)
 }
 
 /// Applies `plan` from the initial state without checking the goal: its cost and the true atoms
 /// of the state it ends in, as sorted `(pred arg ...)` strings.
-pub fn simulate(domain: &Domain, problem: &Problem, plan: &[PlanStep]) -> Result<(u64, Vec<String>), ValidationError> {
+pub fn simulate(
+    domain: &Domain,
+    problem: &Problem,
+    plan: &[PlanStep],
+) -> Result<(u64, Vec<String>), ValidationError> {
     let (cost, world) = execute(domain, problem, plan)?;
     let mut atoms: Vec<String> = world.state.iter().map(show).collect();
     atoms.sort();
     Ok((cost, atoms))
 }
 
-fn execute<'a>(domain: &'a Domain, problem: &'a Problem, plan: &[PlanStep]) -> Result<(u64, World<'a>), ValidationError> {
+fn execute<'a>(
+    domain: &'a Domain,
+    problem: &'a Problem,
+    plan: &[PlanStep],
+) -> Result<(u64, World<'a>), ValidationError> {
     let objects = problem.all_objects(domain).map(|o| (o.name.as_str(), o.types.as_slice())).collect();
     let state = problem.init.iter().map(|a| ground(a, &Vec::new())).collect();
     let mut world = World { domain, objects, state };
@@ -249,9 +276,12 @@ fn execute<'a>(domain: &'a Domain, problem: &'a Problem, plan: &[PlanStep]) -> R
         for (p, a) in action.params.iter().zip(&step.args) {
             let reason = match world.objects.get(a.as_str()) {
                 None => Some(format!("`{a}` is not an object of the problem")),
-                Some(t) if !domain.fits(t, &p.types) => {
-                    Some(format!("`{a}` is of type `{}`, but {} must be `{}`", t.join("|"), p.name, p.types.join("|")))
-                }
+                Some(t) if !domain.fits(t, &p.types) => Some(format!(
+                    "`{a}` is of type `{}`, but {} must be `{}`",
+                    t.join("|"),
+                    p.name,
+                    p.types.join("|")
+                )),
                 Some(_) => None,
             };
             if let Some(reason) = reason {

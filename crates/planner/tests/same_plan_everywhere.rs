@@ -34,7 +34,10 @@ macro_rules! golden {
 
 #[wasm_bindgen_test(unsupported = test)]
 fn gripper_strips() {
-    assert_eq!(plan_text(ipc!("gripper/domain.pddl"), ipc!("gripper/prob01.pddl")), golden!("gripper-prob01"));
+    assert_eq!(
+        plan_text(ipc!("gripper/domain.pddl"), ipc!("gripper/prob01.pddl")),
+        golden!("gripper-prob01")
+    );
 }
 
 #[wasm_bindgen_test(unsupported = test)]

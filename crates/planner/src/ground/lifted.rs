@@ -111,7 +111,8 @@ impl Universe {
             mark_fluents(&a.effect, &predicate_index, &mut is_static);
         }
         let mut type_objects: FxHashMap<String, Vec<ObjId>> = FxHashMap::default();
-        let type_names = std::iter::once("object".to_string()).chain(domain.types.iter().map(|t| t.name.clone()));
+        let type_names =
+            std::iter::once("object".to_string()).chain(domain.types.iter().map(|t| t.name.clone()));
         for t in type_names {
             let objs = all
                 .iter()
@@ -229,13 +230,18 @@ impl Resolver<'_> {
 
     fn term(&self, t: &Term) -> LTerm {
         match t {
-            Term::Var(v) => LTerm::Var(self.vars.iter().rev().find(|(n, _)| n == v).expect("checked by the parser").1),
+            Term::Var(v) => {
+                LTerm::Var(self.vars.iter().rev().find(|(n, _)| n == v).expect("checked by the parser").1)
+            }
             Term::Object(o) => LTerm::Obj(self.u.object_index[o]),
         }
     }
 
     fn atom(&self, a: &pddl::Atom) -> LAtom {
-        LAtom { pred: self.u.predicate_index[&a.predicate], args: a.args.iter().map(|t| self.term(t)).collect() }
+        LAtom {
+            pred: self.u.predicate_index[&a.predicate],
+            args: a.args.iter().map(|t| self.term(t)).collect(),
+        }
     }
 
     fn scoped<T>(&mut self, f: impl FnOnce(&mut Self) -> T) -> T {

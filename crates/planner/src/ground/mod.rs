@@ -84,11 +84,10 @@ impl EffectGrounder<'_> {
             LEffect::And(es) => es.iter().for_each(|e| self.walk(e, binding, cond, nested)),
             LEffect::Add(a) | LEffect::Del(a) => {
                 let add = matches!(e, LEffect::Add(_));
-                match self.facts.lookup_key(&key(a, binding)) {
-                    Some(fact) => self.out.push(EffectLiteral { condition: cond.clone(), fact, add }),
-                    // Deleting an atom that is never true does nothing; an unreached add sits
-                    // behind a condition that is never true.
-                    None => {}
+                // Deleting an atom that is never true does nothing; an unreached add sits behind
+                // a condition that is never true.
+                if let Some(fact) = self.facts.lookup_key(&key(a, binding)) {
+                    self.out.push(EffectLiteral { condition: cond.clone(), fact, add });
                 }
             }
             LEffect::When(c, e) => {
@@ -106,7 +105,8 @@ impl EffectGrounder<'_> {
             }
             LEffect::Cost(c) => {
                 if nested {
-                    self.error.get_or_insert(GroundError::ConditionalCost { action: self.action.to_string() });
+                    self.error
+                        .get_or_insert(GroundError::ConditionalCost { action: self.action.to_string() });
                     return;
                 }
                 match c {
@@ -192,7 +192,8 @@ fn build_operators(
         // deleted that the precondition requires false is already false.
         del.retain(|f| add.binary_search(f).is_err() && !pre.neg.contains(f));
         // Adding a fact the precondition already requires (and nothing deletes) changes nothing.
-        let conditional_dels: Vec<FactId> = conditional.iter().flat_map(|c: &ConditionalEffect| c.del.clone()).collect();
+        let conditional_dels: Vec<FactId> =
+            conditional.iter().flat_map(|c: &ConditionalEffect| c.del.clone()).collect();
         add.retain(|f| !pre.pos.contains(f) || conditional_dels.contains(f));
         if add.is_empty() && del.is_empty() && conditional.is_empty() {
             continue;
@@ -227,8 +228,14 @@ pub(crate) fn ground_task(domain: &pddl::Domain, problem: &pddl::Problem) -> Res
         if pre.is_empty() {
             continue;
         }
-        let mut eg =
-            EffectGrounder { facts: &oracle, out: Vec::new(), cost: 0, error: None, action: &a.name, name: &name };
+        let mut eg = EffectGrounder {
+            facts: &oracle,
+            out: Vec::new(),
+            cost: 0,
+            error: None,
+            action: &a.name,
+            name: &name,
+        };
         eg.walk(&a.effect, &mut binding, &GFormula::Const(true), false);
         if let Some(e) = eg.error {
             return Err(e);
@@ -254,7 +261,10 @@ pub(crate) fn ground_goal(
     let (c, num_vars) = universe.condition(goal);
     let oracle = Facts { u: universe, fact_of };
     let g = ground(&c, &mut vec![u32::MAX; num_vars], true, &oracle);
-    let alternatives =
-        dnf(&g).map_err(|found| GroundError::TooComplex { what: "goal".into(), limit: formula::MAX_DNF, found })?;
+    let alternatives = dnf(&g).map_err(|found| GroundError::TooComplex {
+        what: "goal".into(),
+        limit: formula::MAX_DNF,
+        found,
+    })?;
     Ok(Goal { alternatives })
 }

@@ -80,7 +80,11 @@ fn plan_join(a: &LAction, u: &Universe) -> JoinPlan {
     let mut ordered = Vec::new();
     while !atoms.is_empty() {
         let score = |x: &LAtom| {
-            let shared = x.args.iter().filter(|t| matches!(t, LTerm::Var(v) if bound[*v as usize]) || matches!(t, LTerm::Obj(_))).count();
+            let shared = x
+                .args
+                .iter()
+                .filter(|t| matches!(t, LTerm::Var(v) if bound[*v as usize]) || matches!(t, LTerm::Obj(_)))
+                .count();
             (shared, u.is_static[x.pred as usize])
         };
         let best = (0..atoms.len()).max_by_key(|&i| (score(&atoms[i]), std::cmp::Reverse(i))).unwrap();
@@ -225,7 +229,11 @@ fn has_when(e: &LEffect) -> bool {
 }
 
 /// Calls `f` once per assignment of `vars`.
-pub fn forall(vars: &[(VarId, std::rc::Rc<[ObjId]>)], binding: &mut Vec<ObjId>, f: &mut dyn FnMut(&mut Vec<ObjId>)) {
+pub fn forall(
+    vars: &[(VarId, std::rc::Rc<[ObjId]>)],
+    binding: &mut Vec<ObjId>,
+    f: &mut dyn FnMut(&mut Vec<ObjId>),
+) {
     let Some(((v, objs), rest)) = vars.split_first() else {
         return f(binding);
     };
@@ -261,7 +269,8 @@ pub fn reach(u: &Universe, actions: &[LAction]) -> Reachable {
         for (ai, a) in actions.iter().enumerate() {
             let mut found = Vec::new();
             {
-                let join = Join { plan: &plans[ai], statics: &statics, fluents: &fluents, u, params: &a.params };
+                let join =
+                    Join { plan: &plans[ai], statics: &statics, fluents: &fluents, u, params: &a.params };
                 let mut binding = vec![u32::MAX; a.num_vars];
                 join.run(0, &mut binding, &mut |params| {
                     let k: Box<[ObjId]> = params.into();

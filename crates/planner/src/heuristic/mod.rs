@@ -40,7 +40,12 @@ pub enum HeuristicKind {
 
 impl HeuristicKind {
     /// Builds the heuristic for `goal`.
-    pub fn build<'t>(self, task: &'t Task, relaxed: &'t RelaxedTask, goal: &'t Goal) -> Box<dyn Heuristic + 't> {
+    pub fn build<'t>(
+        self,
+        task: &'t Task,
+        relaxed: &'t RelaxedTask,
+        goal: &'t Goal,
+    ) -> Box<dyn Heuristic + 't> {
         match self {
             HeuristicKind::Blind => Box::new(Blind::new(task, goal)),
             HeuristicKind::Max => Box::new(RelaxedExploration::new(relaxed, goal, Combine::Max)),

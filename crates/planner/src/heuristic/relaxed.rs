@@ -1,8 +1,9 @@
-//! The delete relaxation: unary operators and the exploration behind h_max, h_add and h_FF.
+//! The delete relaxation: relaxed operators and the exploration behind h_max, h_add and h_FF.
 //!
 //! Negative preconditions and goals are dropped, which only relaxes further, so h_max stays
-//! admissible. A conditional effect becomes a unary operator whose preconditions include its
-//! condition.
+//! admissible. Each operator becomes one relaxed operator with all its adds (one precondition
+//! counter for all its effects, rather than one unary operator per effect); a conditional effect
+//! becomes its own relaxed operator whose preconditions include its condition.
 
 use super::Heuristic;
 use crate::state::State;
@@ -17,17 +18,20 @@ pub const INFINITE: Cost = Cost::MAX;
 #[derive(Debug, Clone)]
 pub struct RelaxedTask {
     num_facts: usize,
-    /// Unary operator u has preconditions `pre[pre_start[u]..pre_start[u+1]]`.
+    /// Relaxed operator u has preconditions `pre[pre_start[u]..pre_start[u+1]]`.
     pre_start: Vec<u32>,
     pre: Vec<FactId>,
-    /// Its single effect, source operator and cost.
-    pub(crate) eff: Vec<FactId>,
+    /// Its adds `eff[eff_start[u]..eff_start[u+1]]`, source operator and cost.
+    eff_start: Vec<u32>,
+    eff: Vec<FactId>,
     pub(crate) op: Vec<OpId>,
     cost: Vec<Cost>,
     /// Unary operators with fact f as a precondition: `watch[watch_start[f]..watch_start[f+1]]`.
     watch_start: Vec<u32>,
     watch: Vec<u32>,
     no_pre: Vec<u32>,
+    pre_count: Vec<u32>,
+    max_cost: Cost,
 }
 
 impl RelaxedTask {
@@ -37,22 +41,27 @@ impl RelaxedTask {
             num_facts: task.num_facts(),
             pre_start: vec![0],
             pre: Vec::new(),
+            eff_start: vec![0],
             eff: Vec::new(),
             op: Vec::new(),
             cost: Vec::new(),
             watch_start: Vec::new(),
             watch: Vec::new(),
             no_pre: Vec::new(),
+            pre_count: Vec::new(),
+            max_cost: 0,
         };
         for (i, o) in task.operators.iter().enumerate() {
             let mut push = |pre: Vec<FactId>, adds: &[FactId]| {
-                for &a in adds {
-                    r.pre.extend_from_slice(&pre);
-                    r.pre_start.push(r.pre.len() as u32);
-                    r.eff.push(a);
-                    r.op.push(i as OpId);
-                    r.cost.push(o.cost);
+                if adds.is_empty() {
+                    return;
                 }
+                r.pre.extend_from_slice(&pre);
+                r.pre_start.push(r.pre.len() as u32);
+                r.eff.extend_from_slice(adds);
+                r.eff_start.push(r.eff.len() as u32);
+                r.op.push(i as OpId);
+                r.cost.push(o.cost);
             };
             let mut base = o.pre.pos.clone();
             base.sort_unstable();
@@ -66,6 +75,8 @@ impl RelaxedTask {
                 push(pre, &c.add);
             }
         }
+        r.pre_count = r.pre_start.windows(2).map(|w| w[1] - w[0]).collect();
+        r.max_cost = r.cost.iter().copied().max().unwrap_or(0);
         let mut counts = vec![0u32; r.num_facts + 1];
         for &f in &r.pre {
             counts[f as usize + 1] += 1;
@@ -76,7 +87,7 @@ impl RelaxedTask {
         r.watch_start = counts.clone();
         r.watch = vec![0; r.pre.len()];
         let mut fill = counts;
-        for u in 0..r.eff.len() {
+        for u in 0..r.op.len() {
             let (a, b) = (r.pre_start[u] as usize, r.pre_start[u + 1] as usize);
             if a == b {
                 r.no_pre.push(u as u32);
@@ -94,6 +105,10 @@ impl RelaxedTask {
         &self.pre[self.pre_start[u as usize] as usize..self.pre_start[u as usize + 1] as usize]
     }
 
+    fn effects_of(&self, u: u32) -> &[FactId] {
+        &self.eff[self.eff_start[u as usize] as usize..self.eff_start[u as usize + 1] as usize]
+    }
+
     fn watchers(&self, f: FactId) -> &[u32] {
         &self.watch[self.watch_start[f as usize] as usize..self.watch_start[f as usize + 1] as usize]
     }
@@ -108,6 +123,58 @@ pub enum Combine {
     Max,
 }
 
+/// Unit-like costs (every action at most this) use a bucket queue; larger ones a binary heap.
+const BUCKET_COST_LIMIT: Cost = 1000;
+
+/// The exploration's priority queue. Keys only grow during one exploration (a unary operator
+/// fires at no less than the cost of the fact that fired it), which a bucket queue needs.
+enum Queue {
+    Buckets { buckets: Vec<Vec<FactId>>, current: usize },
+    Heap(BinaryHeap<Reverse<(Cost, FactId)>>),
+}
+
+impl Queue {
+    fn clear(&mut self) {
+        match self {
+            Queue::Buckets { buckets, current } => {
+                buckets.iter_mut().for_each(Vec::clear);
+                *current = 0;
+            }
+            Queue::Heap(h) => h.clear(),
+        }
+    }
+
+    #[inline]
+    fn push(&mut self, cost: Cost, f: FactId) {
+        match self {
+            Queue::Buckets { buckets, .. } => {
+                let c = cost as usize;
+                if c >= buckets.len() {
+                    buckets.resize_with(c + 1, Vec::new);
+                }
+                buckets[c].push(f);
+            }
+            Queue::Heap(h) => h.push(Reverse((cost, f))),
+        }
+    }
+
+    #[inline]
+    fn pop(&mut self) -> Option<(Cost, FactId)> {
+        match self {
+            Queue::Buckets { buckets, current } => {
+                while *current < buckets.len() {
+                    if let Some(f) = buckets[*current].pop() {
+                        return Some((*current as Cost, f));
+                    }
+                    *current += 1;
+                }
+                None
+            }
+            Queue::Heap(h) => h.pop().map(|Reverse(x)| x),
+        }
+    }
+}
+
 /// One relaxed exploration's working memory, reused between evaluations.
 pub struct RelaxedExploration<'t> {
     pub(crate) relaxed: &'t RelaxedTask,
@@ -118,30 +185,48 @@ pub struct RelaxedExploration<'t> {
     pub(crate) reached_by: Vec<u32>,
     unsatisfied: Vec<u32>,
     accumulated: Vec<Cost>,
-    heap: BinaryHeap<Reverse<(Cost, FactId)>>,
+    queue: Queue,
+    /// Facts of the goal when it is a single conjunction (for stopping early).
+    is_goal: Vec<bool>,
+    single_goal_size: usize,
 }
 
 impl<'t> RelaxedExploration<'t> {
     /// For `goal`, combining costs by `combine`.
     pub fn new(relaxed: &'t RelaxedTask, goal: &'t Goal, combine: Combine) -> Self {
+        let mut is_goal = vec![false; relaxed.num_facts];
+        let mut single_goal_size = usize::MAX;
+        if let [only] = goal.alternatives.as_slice() {
+            for &f in &only.pos {
+                is_goal[f as usize] = true;
+            }
+            single_goal_size = is_goal.iter().filter(|&&g| g).count();
+        }
         RelaxedExploration {
             relaxed,
             goal,
             combine,
             fact_cost: vec![INFINITE; relaxed.num_facts],
             reached_by: vec![u32::MAX; relaxed.num_facts],
-            unsatisfied: vec![0; relaxed.eff.len()],
-            accumulated: vec![0; relaxed.eff.len()],
-            heap: BinaryHeap::new(),
+            unsatisfied: vec![0; relaxed.op.len()],
+            accumulated: vec![0; relaxed.op.len()],
+            queue: if relaxed.max_cost <= BUCKET_COST_LIMIT {
+                Queue::Buckets { buckets: Vec::new(), current: 0 }
+            } else {
+                Queue::Heap(BinaryHeap::new())
+            },
+            is_goal,
+            single_goal_size,
         }
     }
 
     fn relax(&mut self, u: u32, cost: Cost) {
-        let f = self.relaxed.eff[u as usize];
-        if cost < self.fact_cost[f as usize] {
-            self.fact_cost[f as usize] = cost;
-            self.reached_by[f as usize] = u;
-            self.heap.push(Reverse((cost, f)));
+        for &f in self.relaxed.effects_of(u) {
+            if cost < self.fact_cost[f as usize] {
+                self.fact_cost[f as usize] = cost;
+                self.reached_by[f as usize] = u;
+                self.queue.push(cost, f);
+            }
         }
     }
 
@@ -152,32 +237,21 @@ impl<'t> RelaxedExploration<'t> {
         self.fact_cost.fill(INFINITE);
         self.reached_by.fill(u32::MAX);
         self.accumulated.fill(0);
-        for u in 0..r.eff.len() {
-            self.unsatisfied[u] = r.pre_start[u + 1] - r.pre_start[u];
-        }
-        self.heap.clear();
+        self.unsatisfied.copy_from_slice(&r.pre_count);
+        self.queue.clear();
         for f in state.facts() {
             self.fact_cost[f as usize] = 0;
-            self.heap.push(Reverse((0, f)));
+            self.queue.push(0, f);
         }
         for &u in &r.no_pre {
             self.relax(u, r.cost[u as usize]);
         }
-        let mut goals_left = match self.goal.alternatives.as_slice() {
-            [only] => {
-                let mut g = only.pos.clone();
-                g.sort_unstable();
-                g.dedup();
-                g.len()
-            }
-            _ => usize::MAX,
-        };
-        let single = self.goal.alternatives.len() == 1;
-        while let Some(Reverse((c, f))) = self.heap.pop() {
+        let mut goals_left = self.single_goal_size;
+        while let Some((c, f)) = self.queue.pop() {
             if c > self.fact_cost[f as usize] {
                 continue;
             }
-            if single && self.goal.alternatives[0].pos.contains(&f) {
+            if self.is_goal[f as usize] {
                 goals_left -= 1;
                 if goals_left == 0 {
                     break;

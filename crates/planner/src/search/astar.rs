@@ -9,7 +9,13 @@ use crate::task::{Cost, Goal};
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
-pub(super) fn run(space: &mut SearchSpace<'_>, h: &mut dyn Heuristic, init: &State, goal: &Goal, limits: &mut Limits) -> Outcome {
+pub(super) fn run(
+    space: &mut SearchSpace<'_>,
+    h: &mut dyn Heuristic,
+    init: &State,
+    goal: &Goal,
+    limits: &mut Limits,
+) -> Outcome {
     let mut open: BinaryHeap<Reverse<(Cost, Cost, u64, u32)>> = BinaryHeap::new();
     let mut seq = 0u64;
     let mut hval: Vec<Option<Cost>> = Vec::new();

@@ -7,7 +7,13 @@ use crate::heuristic::Heuristic;
 use crate::state::State;
 use crate::task::{Cost, Goal, OpId};
 
-pub(super) fn run(space: &mut SearchSpace<'_>, h: &mut dyn Heuristic, init: &State, goal: &Goal, limits: &mut Limits) -> Outcome {
+pub(super) fn run(
+    space: &mut SearchSpace<'_>,
+    h: &mut dyn Heuristic,
+    init: &State,
+    goal: &Goal,
+    limits: &mut Limits,
+) -> Outcome {
     let mut open = AlternationOpen::new();
     let mut preferred: Vec<Vec<OpId>> = Vec::new();
     let mut closed: Vec<bool> = Vec::new();

@@ -8,7 +8,13 @@ use crate::heuristic::Heuristic;
 use crate::state::State;
 use crate::task::{Cost, Goal, OpId};
 
-pub(super) fn run(space: &mut SearchSpace<'_>, h: &mut dyn Heuristic, init: &State, goal: &Goal, limits: &mut Limits) -> Outcome {
+pub(super) fn run(
+    space: &mut SearchSpace<'_>,
+    h: &mut dyn Heuristic,
+    init: &State,
+    goal: &Goal,
+    limits: &mut Limits,
+) -> Outcome {
     let mut open: AlternationOpen<(u32, OpId)> = AlternationOpen::new();
     let root = space.root(init);
     space.stats.evaluated += 1;
