@@ -1,12 +1,15 @@
 //! # courtesy (command line)
 //!
 //! The native front end of Courtesy's planner core: solve PDDL tasks (`plan`), check plans
-//! (`validate`) and benchmark the planner against reference figures (`bench-planner`).
+//! (`validate`), benchmark the planner against reference figures (`bench-planner`), draw
+//! worlds (`world`) and run persistent task sequences in them (`simulate`).
 
 mod bench_planner;
 mod load;
 mod plan_cmd;
+mod simulate_cmd;
 mod validate_cmd;
+mod world_cmd;
 
 use clap::{Parser, Subcommand};
 use courtesy_planner::{Algorithm, HeuristicKind, SearchOptions};
@@ -35,6 +38,11 @@ enum Command {
     Validate(validate_cmd::ValidateArgs),
     /// Time parsing, grounding and search on a suite of IPC instances, against reference figures.
     BenchPlanner(bench_planner::BenchArgs),
+    /// Draw a world (restaurant or home) from a seed: describe it, picture it as SVG, export a
+    /// task as PDDL for any planner.
+    World(world_cmd::WorldArgs),
+    /// Run a persistent task sequence in a world and print each task's cost.
+    Simulate(simulate_cmd::SimulateArgs),
 }
 
 /// Search options shared by commands that plan.
@@ -82,6 +90,8 @@ fn main() -> ExitCode {
         Command::Plan(a) => plan_cmd::run(a),
         Command::Validate(a) => validate_cmd::run(a),
         Command::BenchPlanner(a) => bench_planner::run(a),
+        Command::World(a) => world_cmd::run(a),
+        Command::Simulate(a) => simulate_cmd::run(a),
     };
     match result {
         Ok((out, code)) => {

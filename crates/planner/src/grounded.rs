@@ -36,7 +36,19 @@ pub struct Grounded {
 impl Grounded {
     /// Grounds `problem` of `domain`.
     pub fn new(domain: pddl::Domain, problem: pddl::Problem) -> Result<Grounded, GroundError> {
-        let g = ground::ground_task(&domain, &problem)?;
+        Self::with_fluents(domain, problem, &[])
+    }
+
+    /// Grounds `problem`, keeping the predicates named in `fluent` as facts of the task even if
+    /// no action changes them, so that searches may start from states that set them otherwise
+    /// (e.g. which robot acts). Reachability starts from the problem's init, so it should hold
+    /// every such atom that any later start state may hold.
+    pub fn with_fluents(
+        domain: pddl::Domain,
+        problem: pddl::Problem,
+        fluent: &[&str],
+    ) -> Result<Grounded, GroundError> {
+        let g = ground::ground_task(&domain, &problem, fluent)?;
         let relaxed = RelaxedTask::new(&g.task);
         let successors = SuccessorGenerator::new(&g.task);
         Ok(Grounded {

@@ -99,7 +99,9 @@ pub struct Universe {
 }
 
 impl Universe {
-    pub fn new(domain: &pddl::Domain, problem: &pddl::Problem) -> Universe {
+    /// `fluent` names predicates to treat as fluents even though no action changes them: the
+    /// caller will vary them between searches (who acts, who is present).
+    pub fn new(domain: &pddl::Domain, problem: &pddl::Problem, fluent: &[&str]) -> Universe {
         let all: Vec<&pddl::TypedObject> = problem.all_objects(domain).collect();
         let objects: Vec<String> = all.iter().map(|o| o.name.clone()).collect();
         let object_index = objects.iter().enumerate().map(|(i, o)| (o.clone(), i as ObjId)).collect();
@@ -109,6 +111,11 @@ impl Universe {
         let mut is_static = vec![true; predicates.len()];
         for a in &domain.actions {
             mark_fluents(&a.effect, &predicate_index, &mut is_static);
+        }
+        for f in fluent {
+            if let Some(&p) = predicate_index.get(*f) {
+                is_static[p as usize] = false;
+            }
         }
         let mut type_objects: FxHashMap<String, Vec<ObjId>> = FxHashMap::default();
         let type_names =

@@ -38,6 +38,12 @@ pub enum GroundError {
         /// The function term, e.g. `(road-length a b)`.
         term: String,
     },
+    /// A predicate asked to be kept fluent that the domain does not declare.
+    #[error("no predicate `{name}` in the domain")]
+    UnknownPredicate {
+        /// The name given.
+        name: String,
+    },
     /// A cost increase under `when` or `forall`, which Fast Downward rejects too.
     #[error("action `{action}`: `(increase (total-cost) ...)` under `when` or `forall` is not supported")]
     ConditionalCost {
@@ -204,8 +210,15 @@ fn build_operators(
 }
 
 /// Grounds a checked domain and problem.
-pub(crate) fn ground_task(domain: &pddl::Domain, problem: &pddl::Problem) -> Result<Grounding, GroundError> {
-    let universe = Universe::new(domain, problem);
+pub(crate) fn ground_task(
+    domain: &pddl::Domain,
+    problem: &pddl::Problem,
+    fluent: &[&str],
+) -> Result<Grounding, GroundError> {
+    if let Some(f) = fluent.iter().find(|f| domain.predicate(f).is_none()) {
+        return Err(GroundError::UnknownPredicate { name: f.to_string() });
+    }
+    let universe = Universe::new(domain, problem, fluent);
     let actions: Vec<LAction> = domain.actions.iter().map(|a| universe.action(a)).collect();
     let reachable = reach::reach(&universe, &actions);
     let fact_of: FxHashMap<AtomKey, FactId> =

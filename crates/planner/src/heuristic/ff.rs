@@ -25,7 +25,7 @@ impl<'t> FF<'t> {
             task,
             exploration: RelaxedExploration::new(relaxed, goal, Combine::Add),
             in_plan: vec![false; task.operators.len()],
-            marked: vec![false; task.num_facts()],
+            marked: vec![false; 2 * task.num_facts()],
             plan: Vec::new(),
             touched: Vec::new(),
             preferred: Vec::new(),
@@ -51,10 +51,10 @@ impl Heuristic for FF<'_> {
         self.plan.clear();
         self.touched.clear();
         let relaxed = self.exploration.relaxed;
-        let mut stack: Vec<FactId> = goal.alternatives[alt].pos.clone();
+        let mut stack: Vec<FactId> = self.exploration.goal_facts[alt].clone();
         let mut h: Cost = 0;
         while let Some(f) = stack.pop() {
-            if state.has(f) || self.marked[f as usize] {
+            if relaxed.holds(state, f) || self.marked[f as usize] {
                 continue;
             }
             self.marked[f as usize] = true;

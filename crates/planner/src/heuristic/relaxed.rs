@@ -1,7 +1,10 @@
 //! The delete relaxation: relaxed operators and the exploration behind h_max, h_add and h_FF.
 //!
-//! Negative preconditions and goals are dropped, which only relaxes further, so h_max stays
-//! admissible. Each operator becomes one relaxed operator with all its adds (one precondition
+//! Negative literals are not dropped: as Fast Downward's translator does, each fact f gets a
+//! complement "not f" (index `n + f`), true in the relaxed start wherever f is false and added
+//! by every operator that deletes f. Negative preconditions, effect conditions and goals then
+//! count in the relaxation ("this pan must be washed first", "the stove must be cleared"), and
+//! h_max stays admissible, since every real plan is still a relaxed plan. Each operator becomes one relaxed operator with all its adds (one precondition
 //! counter for all its effects, rather than one unary operator per effect); a conditional effect
 //! becomes its own relaxed operator whose preconditions include its condition.
 
@@ -17,6 +20,7 @@ pub const INFINITE: Cost = Cost::MAX;
 /// The relaxed task, built once per grounded task and shared by every heuristic instance.
 #[derive(Debug, Clone)]
 pub struct RelaxedTask {
+    /// Facts of the task; relaxed facts are twice as many (facts and their complements).
     num_facts: usize,
     /// Relaxed operator u has preconditions `pre[pre_start[u]..pre_start[u+1]]`.
     pre_start: Vec<u32>,
@@ -37,6 +41,11 @@ pub struct RelaxedTask {
 impl RelaxedTask {
     /// The relaxation of `task`.
     pub fn new(task: &Task) -> RelaxedTask {
+        Self::restricted(task, &vec![true; task.operators.len()])
+    }
+
+    /// The relaxation of `task` with only the operators for which `keep` is true.
+    pub fn restricted(task: &Task, keep: &[bool]) -> RelaxedTask {
         let mut r = RelaxedTask {
             num_facts: task.num_facts(),
             pre_start: vec![0],
@@ -51,7 +60,14 @@ impl RelaxedTask {
             pre_count: Vec::new(),
             max_cost: 0,
         };
-        for (i, o) in task.operators.iter().enumerate() {
+        let n = task.num_facts() as FactId;
+        let literals = |pos: &[FactId], neg: &[FactId]| -> Vec<FactId> {
+            let mut v: Vec<FactId> = pos.iter().copied().chain(neg.iter().map(|&f| n + f)).collect();
+            v.sort_unstable();
+            v.dedup();
+            v
+        };
+        for (i, o) in task.operators.iter().enumerate().filter(|(i, _)| keep[*i]) {
             let mut push = |pre: Vec<FactId>, adds: &[FactId]| {
                 if adds.is_empty() {
                     return;
@@ -63,25 +79,24 @@ impl RelaxedTask {
                 r.op.push(i as OpId);
                 r.cost.push(o.cost);
             };
-            let mut base = o.pre.pos.clone();
-            base.sort_unstable();
-            base.dedup();
-            push(base.clone(), &o.add);
+            let base = literals(&o.pre.pos, &o.pre.neg);
+            push(base.clone(), &literals(&o.add, &o.del));
             for c in &o.conditional {
                 let mut pre = base.clone();
-                pre.extend_from_slice(&c.condition.pos);
+                pre.extend(literals(&c.condition.pos, &c.condition.neg));
                 pre.sort_unstable();
                 pre.dedup();
-                push(pre, &c.add);
+                push(pre, &literals(&c.add, &c.del));
             }
         }
         r.pre_count = r.pre_start.windows(2).map(|w| w[1] - w[0]).collect();
         r.max_cost = r.cost.iter().copied().max().unwrap_or(0);
-        let mut counts = vec![0u32; r.num_facts + 1];
+        let size = 2 * r.num_facts;
+        let mut counts = vec![0u32; size + 1];
         for &f in &r.pre {
             counts[f as usize + 1] += 1;
         }
-        for f in 0..r.num_facts {
+        for f in 0..size {
             counts[f + 1] += counts[f];
         }
         r.watch_start = counts.clone();
@@ -98,6 +113,23 @@ impl RelaxedTask {
             }
         }
         r
+    }
+
+    /// Whether relaxed fact `f` (a fact or a complement) holds in `s`.
+    #[inline]
+    pub(crate) fn holds(&self, s: &State, f: FactId) -> bool {
+        let n = self.num_facts as FactId;
+        if f < n {
+            s.has(f)
+        } else {
+            !s.has(f - n)
+        }
+    }
+
+    /// A conjunction's literals as relaxed facts.
+    pub(crate) fn literals(&self, c: &crate::task::Conjunction) -> Vec<FactId> {
+        let n = self.num_facts as FactId;
+        c.pos.iter().copied().chain(c.neg.iter().map(|&f| n + f)).collect()
     }
 
     /// The preconditions of unary operator `u`.
@@ -186,6 +218,8 @@ pub struct RelaxedExploration<'t> {
     unsatisfied: Vec<u32>,
     accumulated: Vec<Cost>,
     queue: Queue,
+    /// Each goal alternative as relaxed facts.
+    pub(crate) goal_facts: Vec<Vec<FactId>>,
     /// Facts of the goal when it is a single conjunction (for stopping early).
     is_goal: Vec<bool>,
     single_goal_size: usize,
@@ -194,10 +228,12 @@ pub struct RelaxedExploration<'t> {
 impl<'t> RelaxedExploration<'t> {
     /// For `goal`, combining costs by `combine`.
     pub fn new(relaxed: &'t RelaxedTask, goal: &'t Goal, combine: Combine) -> Self {
-        let mut is_goal = vec![false; relaxed.num_facts];
+        let size = 2 * relaxed.num_facts;
+        let goal_facts: Vec<Vec<FactId>> = goal.alternatives.iter().map(|a| relaxed.literals(a)).collect();
+        let mut is_goal = vec![false; size];
         let mut single_goal_size = usize::MAX;
-        if let [only] = goal.alternatives.as_slice() {
-            for &f in &only.pos {
+        if let [only] = goal_facts.as_slice() {
+            for &f in only {
                 is_goal[f as usize] = true;
             }
             single_goal_size = is_goal.iter().filter(|&&g| g).count();
@@ -206,8 +242,8 @@ impl<'t> RelaxedExploration<'t> {
             relaxed,
             goal,
             combine,
-            fact_cost: vec![INFINITE; relaxed.num_facts],
-            reached_by: vec![u32::MAX; relaxed.num_facts],
+            fact_cost: vec![INFINITE; size],
+            reached_by: vec![u32::MAX; size],
             unsatisfied: vec![0; relaxed.op.len()],
             accumulated: vec![0; relaxed.op.len()],
             queue: if relaxed.max_cost <= BUCKET_COST_LIMIT {
@@ -215,6 +251,7 @@ impl<'t> RelaxedExploration<'t> {
             } else {
                 Queue::Heap(BinaryHeap::new())
             },
+            goal_facts,
             is_goal,
             single_goal_size,
         }
@@ -239,9 +276,11 @@ impl<'t> RelaxedExploration<'t> {
         self.accumulated.fill(0);
         self.unsatisfied.copy_from_slice(&r.pre_count);
         self.queue.clear();
-        for f in state.facts() {
-            self.fact_cost[f as usize] = 0;
-            self.queue.push(0, f);
+        let n = r.num_facts;
+        for f in 0..n {
+            let relaxed_fact = if state.has(f as FactId) { f } else { n + f };
+            self.fact_cost[relaxed_fact] = 0;
+            self.queue.push(0, relaxed_fact as FactId);
         }
         for &u in &r.no_pre {
             self.relax(u, r.cost[u as usize]);
@@ -271,12 +310,17 @@ impl<'t> RelaxedExploration<'t> {
         }
     }
 
+    /// Whether fact `f` was reached by the last [`explore`](Self::explore).
+    pub fn reached(&self, f: FactId) -> bool {
+        self.fact_cost[f as usize] != INFINITE
+    }
+
     /// The value of each goal alternative after [`explore`](Self::explore); the best one's index.
     pub fn best_alternative(&self) -> Option<(usize, Cost)> {
         let mut best: Option<(usize, Cost)> = None;
-        for (i, alt) in self.goal.alternatives.iter().enumerate() {
+        for (i, alt) in self.goal_facts.iter().enumerate() {
             let mut v: Cost = 0;
-            for &f in &alt.pos {
+            for &f in alt {
                 let c = self.fact_cost[f as usize];
                 if c == INFINITE {
                     v = INFINITE;

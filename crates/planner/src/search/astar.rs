@@ -1,6 +1,7 @@
-//! Eager A*: expand by f = g + h, ties on lower h, then first in first out. With an admissible,
-//! consistent heuristic (blind, h_max) the first goal expanded is optimal. A state reached again
-//! more cheaply is reopened, so inconsistent heuristics stay correct, if slower.
+//! Eager A*: expand by f = g + w·h, ties on lower h, then first in first out. With w = 1 and an
+//! admissible, consistent heuristic (blind, h_max) the first goal expanded is optimal; with
+//! w > 1 (weighted A*) plans cost at most w times the optimum for an admissible h, and the
+//! search is much faster. A state reached again more cheaply is reopened.
 
 use super::{Limits, Outcome, SearchSpace};
 use crate::heuristic::Heuristic;
@@ -15,7 +16,9 @@ pub(super) fn run(
     init: &State,
     goal: &Goal,
     limits: &mut Limits,
+    weight: u32,
 ) -> Outcome {
+    let f_of = |g: Cost, h: Cost| g.saturating_add(h.saturating_mul(weight as Cost));
     let mut open: BinaryHeap<Reverse<(Cost, Cost, u64, u32)>> = BinaryHeap::new();
     let mut seq = 0u64;
     let mut hval: Vec<Option<Cost>> = Vec::new();
@@ -23,11 +26,11 @@ pub(super) fn run(
     space.stats.evaluated += 1;
     let Some(h0) = h.evaluate(init) else { return Outcome::Unsolvable };
     hval.push(Some(h0));
-    open.push(Reverse((h0, h0, seq, root)));
+    open.push(Reverse((f_of(0, h0), h0, seq, root)));
     let mut ops = Vec::new();
     while let Some(Reverse((f, hv, _, id))) = open.pop() {
         let g = space.nodes[id as usize].g;
-        if f != g.saturating_add(hv) || space.nodes[id as usize].closed_at == Some(g) {
+        if f != f_of(g, hv) || space.nodes[id as usize].closed_at == Some(g) {
             continue; // stale entry
         }
         space.nodes[id as usize].closed_at = Some(g);
@@ -56,7 +59,7 @@ pub(super) fn run(
             };
             if let Some(hs) = hs {
                 seq += 1;
-                open.push(Reverse((new_g.saturating_add(hs), hs, seq, sid)));
+                open.push(Reverse((f_of(new_g, hs), hs, seq, sid)));
             }
         }
     }

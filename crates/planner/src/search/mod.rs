@@ -53,6 +53,8 @@ pub struct SearchOptions {
     pub max_states: u64,
     /// Give up after this long.
     pub time_limit: Option<Duration>,
+    /// A*'s heuristic weight w in f = g + w·h (1: plain A*).
+    pub weight: u32,
 }
 
 impl Default for SearchOptions {
@@ -64,6 +66,7 @@ impl Default for SearchOptions {
             max_expansions: 1_000_000,
             max_states: 10_000_000,
             time_limit: Some(Duration::from_secs(60)),
+            weight: 1,
         }
     }
 }
@@ -236,6 +239,32 @@ impl Limits {
     }
 }
 
+/// The relaxation and successor generator restricted to the operators relaxed-reachable from
+/// `init`, when that leaves out at least a fifth of them (otherwise the shared ones serve).
+fn relevant_operators(
+    task: &Task,
+    relaxed: &crate::heuristic::RelaxedTask,
+    init: &State,
+) -> Option<(crate::heuristic::RelaxedTask, SuccessorGenerator)> {
+    let nowhere = crate::task::Goal { alternatives: Vec::new() };
+    let mut exploration =
+        crate::heuristic::RelaxedExploration::new(relaxed, &nowhere, crate::heuristic::Combine::Max);
+    exploration.explore(init);
+    let keep: Vec<bool> = task
+        .operators
+        .iter()
+        .map(|o| relaxed.literals(&o.pre).iter().all(|&f| exploration.reached(f)))
+        .collect();
+    let kept = keep.iter().filter(|&&k| k).count();
+    if kept * 5 > task.operators.len() * 4 {
+        return None;
+    }
+    Some((
+        crate::heuristic::RelaxedTask::restricted(task, &keep),
+        SuccessorGenerator::restricted(task, &keep),
+    ))
+}
+
 /// Searches `task` from `init` to `goal`.
 pub fn search(
     task: &Task,
@@ -246,6 +275,13 @@ pub fn search(
     options: &SearchOptions,
 ) -> SearchResult {
     let start = Instant::now();
+    // Operators that cannot apply in any state reachable from `init` (relaxed reachability:
+    // e.g. another robot's actions while one robot acts) are left out of this search.
+    let local = relevant_operators(task, relaxed, init);
+    let (relaxed, successors) = match &local {
+        Some((r, s)) => (r, s),
+        None => (relaxed, successors),
+    };
     let mut space = SearchSpace {
         task,
         successors,
@@ -263,7 +299,9 @@ pub fn search(
     } else {
         let mut h: Box<dyn Heuristic + '_> = options.heuristic.build(task, relaxed, goal);
         match options.algorithm {
-            Algorithm::Astar => astar::run(&mut space, h.as_mut(), init, goal, &mut limits),
+            Algorithm::Astar => {
+                astar::run(&mut space, h.as_mut(), init, goal, &mut limits, options.weight.max(1))
+            }
             Algorithm::Gbfs => gbfs::run(&mut space, h.as_mut(), init, goal, &mut limits),
             Algorithm::LazyGbfs => lazy::run(&mut space, h.as_mut(), init, goal, &mut limits),
         }

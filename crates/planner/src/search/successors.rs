@@ -14,6 +14,11 @@ pub struct SuccessorGenerator {
 impl SuccessorGenerator {
     /// Files every operator of `task` under its least-shared positive precondition.
     pub fn new(task: &Task) -> Self {
+        Self::restricted(task, &vec![true; task.operators.len()])
+    }
+
+    /// Like [`new`](Self::new), with only the operators for which `keep` is true.
+    pub fn restricted(task: &Task, keep: &[bool]) -> Self {
         let mut users = vec![0u32; task.num_facts()];
         for o in &task.operators {
             for &f in &o.pre.pos {
@@ -22,7 +27,7 @@ impl SuccessorGenerator {
         }
         let mut by_fact = vec![Vec::new(); task.num_facts()];
         let mut always = Vec::new();
-        for (i, o) in task.operators.iter().enumerate() {
+        for (i, o) in task.operators.iter().enumerate().filter(|(i, _)| keep[*i]) {
             match o.pre.pos.iter().min_by_key(|&&f| (users[f as usize], f)) {
                 Some(&f) => by_fact[f as usize].push(i as OpId),
                 None => always.push(i as OpId),

@@ -1,0 +1,40 @@
+//! Errors of the core: each names what was wrong and what would be right.
+
+use courtesy_planner::{GoalError, GroundError};
+
+/// What can go wrong when setting up or running worlds and task sequences.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum CoreError {
+    /// A robot id this world does not have.
+    #[error("unknown robot `{id}` in the {world}: expected one of {known}")]
+    UnknownRobot {
+        /// The id given.
+        id: String,
+        /// The world kind.
+        world: String,
+        /// The robots it has, comma-separated.
+        known: String,
+    },
+    /// A task id not among the robot's responsibilities.
+    #[error("`{task}` is not among the responsibilities of `{robot}`: expected one of {known}")]
+    UnknownTask {
+        /// The task given.
+        task: String,
+        /// The robot.
+        robot: String,
+        /// Its tasks.
+        known: String,
+    },
+    /// A world kind that does not exist.
+    #[error("unknown world `{0}`: expected `restaurant` or `home`")]
+    UnknownWorld(String),
+    /// No robot was given.
+    #[error("no robots given: at least one robot must be present")]
+    NoRobots,
+    /// The world's PDDL could not be grounded (a bug in a world generator).
+    #[error("grounding the world failed: {0}")]
+    Ground(#[from] GroundError),
+    /// A task goal did not parse against the domain (a bug in a world generator).
+    #[error("task goal: {0}")]
+    Goal(#[from] GoalError),
+}

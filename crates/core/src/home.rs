@@ -1,0 +1,229 @@
+//! The home: a kitchen, a living room and one to three other rooms, and two organisers with the
+//! same capabilities and different responsibilities (see `domains/home/domain.pddl`).
+
+use crate::fact::Fact;
+use crate::gen::{metres, pick, rng, take, wall_slots};
+use crate::layout::{Door, Fixture, Layout, Point, Room};
+use crate::task::{Responsibilities, Task};
+use crate::world::{Object, Robot, World, WorldKind};
+use rand::seq::SliceRandom;
+use rand::Rng;
+
+/// Fixtures of each room: (name, openable).
+fn fixtures_of(room: &str, has_office: bool) -> Vec<(&'static str, bool)> {
+    match room {
+        "kitchen" => vec![
+            ("counter", false),
+            ("fridge", true),
+            ("shelf", false),
+            ("sink", false),
+            ("bin", false),
+            ("dining-table", false),
+        ],
+        "living-room" => {
+            let mut v =
+                vec![("sofa", false), ("armchair", false), ("coffee-table", false), ("bookshelf", false)];
+            if !has_office {
+                v.extend([("desk", false), ("drawer", true)]);
+            }
+            v
+        }
+        "office" => vec![("desk", false), ("drawer", true), ("filing-shelf", false)],
+        "bedroom" => vec![("bed", false), ("nightstand", false), ("wardrobe-shelf", false)],
+        "bathroom" => vec![("bath-shelf", false), ("hamper", false)],
+        other => unreachable!("no fixtures for {other}"),
+    }
+}
+
+/// Object classes: (type, names).
+const OBJECTS: [(&str, &[&str]); 6] = [
+    ("food", &["apple", "bread", "cheese", "milk"]),
+    ("dishware", &["mug1", "mug2", "plate1", "plate2"]),
+    ("trash", &["wrapper", "can", "tissue"]),
+    ("pillow", &["pillow1", "pillow2", "pillow3"]),
+    ("stationery", &["pen", "notebook", "book"]),
+    ("gadget", &["remote", "phone"]),
+];
+
+fn layout(seed: u64) -> (Layout, Vec<Vec<(&'static str, bool)>>) {
+    let r = &mut rng(seed, 1);
+    // Rooms on a 3 x 2 grid of columns and rows; kitchen and living room side by side on top.
+    let widths: Vec<f64> = (0..3).map(|_| metres(r, 3.5, 5.0)).collect();
+    let heights: Vec<f64> = (0..2).map(|_| metres(r, 3.5, 4.5)).collect();
+    let mut extra = vec!["office", "bedroom", "bathroom"];
+    extra.shuffle(r);
+    extra.truncate(r.random_range(1..=3));
+    let mut cells: Vec<(&str, usize, usize)> = vec![("kitchen", 0, 0), ("living-room", 1, 0)];
+    let mut free: Vec<(usize, usize)> = vec![(2, 0), (0, 1), (1, 1), (2, 1)];
+    for name in &extra {
+        // Each extra room next to one already placed, so the home is connected.
+        let adjacent: Vec<(usize, usize)> = free
+            .iter()
+            .copied()
+            .filter(|&(c, w)| cells.iter().any(|&(_, c2, w2)| c.abs_diff(c2) + w.abs_diff(w2) == 1))
+            .collect();
+        let cell = *pick(r, &adjacent);
+        free.retain(|&f| f != cell);
+        cells.push((name, cell.0, cell.1));
+    }
+    let x = |c: usize| widths[..c].iter().sum::<f64>();
+    let y = |w: usize| heights[..w].iter().sum::<f64>();
+    let rooms: Vec<Room> = cells
+        .iter()
+        .map(|&(name, c, w)| Room {
+            name: name.into(),
+            min: Point { x: x(c), y: y(w) },
+            max: Point { x: x(c) + widths[c], y: y(w) + heights[w] },
+        })
+        .collect();
+    // A door between every pair of side-by-side rooms that the spanning order connected, and
+    // always between kitchen and living room.
+    let mut doors = Vec::new();
+    for i in 0..cells.len() {
+        for j in 0..i {
+            let ((_, ci, wi), (_, cj, wj)) = (cells[i], cells[j]);
+            if ci.abs_diff(cj) + wi.abs_diff(wj) != 1 {
+                continue;
+            }
+            let (a, b) = (&rooms[i], &rooms[j]);
+            if wi == wj {
+                let wall = if ci > cj { a.min.x } else { a.max.x };
+                let (lo, hi) = (a.min.y.max(b.min.y), a.max.y.min(b.max.y));
+                let d = metres(r, lo + 0.5, hi - 1.5);
+                doors.push(Door { a: Point { x: wall, y: d }, b: Point { x: wall, y: d + 1.0 } });
+            } else {
+                let wall = if wi > wj { a.min.y } else { a.max.y };
+                let (lo, hi) = (a.min.x.max(b.min.x), a.max.x.min(b.max.x));
+                let d = metres(r, lo + 0.5, hi - 1.5);
+                doors.push(Door { a: Point { x: d, y: wall }, b: Point { x: d + 1.0, y: wall } });
+            }
+        }
+    }
+    let has_office = extra.contains(&"office");
+    let mut fixtures = Vec::new();
+    let mut specs = Vec::new();
+    for (ri, room) in rooms.iter().enumerate() {
+        let door_points: Vec<Point> =
+            doors.iter().map(|d| Point { x: (d.a.x + d.b.x) / 2.0, y: (d.a.y + d.b.y) / 2.0 }).collect();
+        let mut slots = wall_slots(room, 0.9, &door_points);
+        let list = fixtures_of(&room.name, has_office);
+        for &(name, _) in &list {
+            let pos = take(r, &mut slots);
+            fixtures.push(Fixture { name: name.into(), class: name.into(), room: ri, pos, high: false });
+        }
+        specs.push(list);
+    }
+    (Layout { rooms, doors, fixtures }, specs)
+}
+
+/// Draws the home for `seed`.
+pub fn generate(seed: u64) -> World {
+    let (layout, specs) = layout(seed);
+    let r = &mut rng(seed, 2);
+    let all: Vec<String> = layout.fixtures.iter().map(|f| f.name.clone()).collect();
+    let robots = vec![
+        Robot {
+            id: "kitchen".into(),
+            description: "kitchen organiser: counters, food, dishes and trash".into(),
+            reach: all.clone(),
+            capabilities: vec![],
+        },
+        Robot {
+            id: "living".into(),
+            description: "living-room organiser: sofa, desk, pillows and containers".into(),
+            reach: all.clone(),
+            capabilities: vec![],
+        },
+    ];
+    let mut statics = Vec::new();
+    for (f, (_, openable)) in layout.fixtures.iter().zip(specs.iter().flatten()) {
+        if *openable {
+            statics.push(Fact::new("openable", &[&f.name]));
+        }
+    }
+    // Objects: a random subset of each class, strewn on open surfaces (food maybe in the fridge).
+    let surfaces: Vec<&str> = layout
+        .fixtures
+        .iter()
+        .zip(specs.iter().flatten())
+        .filter(|(f, (_, openable))| !openable && f.name != "bin")
+        .map(|(f, _)| f.name.as_str())
+        .collect();
+    let mut objects = Vec::new();
+    let mut init = Vec::new();
+    for (class, names) in OBJECTS {
+        let n = r.random_range(2..=names.len());
+        for name in &names[..n] {
+            objects.push(Object { name: name.to_string(), class: class.into() });
+            let at = if class == "food" && r.random_bool(0.3) { "fridge" } else { *pick(r, &surfaces) };
+            init.push(Fact::new("at", &[name, at]));
+        }
+    }
+    for robot in &robots {
+        let start = if robot.id == "kitchen" { "counter" } else { "sofa" };
+        init.push(Fact::new("robot-at", &[&robot.id, start]));
+        init.push(Fact::new("hand-free", &[&robot.id]));
+    }
+    let responsibilities = vec![
+        Responsibilities::new(
+            "kitchen",
+            &[
+                ("clear-counter", 0.2, vec![]),
+                ("put-food-in-fridge", 0.2, vec![]),
+                ("shelve-mugs-and-plates", 0.2, vec![]),
+                ("dispose-trash", 0.15, vec![]),
+                ("prepare-breakfast", 0.25, vec![]),
+            ],
+        ),
+        Responsibilities::new(
+            "living",
+            &[
+                ("clear-sofa", 0.2, vec![]),
+                ("clear-desk", 0.2, vec![]),
+                ("arrange-pillows", 0.15, vec![]),
+                ("tidy-containers", 0.2, vec![]),
+                ("set-up-desk", 0.25, vec![]),
+            ],
+        ),
+    ];
+    World::assemble(WorldKind::Home, seed, layout, robots, objects, vec![], statics, init, responsibilities)
+}
+
+/// The goal of a home task, written out over this world's objects; every goal also asks the
+/// acting robot's hand to be free (and containers it uses to be closed again).
+pub fn goal(world: &World, task: &Task) -> String {
+    let of =
+        |class: &'static str| world.objects.iter().filter(move |o| o.class == class).map(|o| o.name.as_str());
+    let all = || world.objects.iter().map(|o| o.name.as_str());
+    let lits: Vec<String> = match task.id.as_str() {
+        "clear-counter" => all().map(|o| format!("(not (at {o} counter))")).collect(),
+        "put-food-in-fridge" => {
+            of("food").map(|o| format!("(at {o} fridge)")).chain(["(not (open fridge))".into()]).collect()
+        }
+        "shelve-mugs-and-plates" => of("dishware").map(|o| format!("(at {o} shelf)")).collect(),
+        "dispose-trash" => of("trash").map(|o| format!("(at {o} bin)")).collect(),
+        "clear-sofa" => world
+            .objects
+            .iter()
+            .filter(|o| o.class != "pillow")
+            .map(|o| format!("(not (at {} sofa))", o.name))
+            .collect(),
+        "clear-desk" => all().map(|o| format!("(not (at {o} desk))")).collect(),
+        "arrange-pillows" => of("pillow").map(|o| format!("(at {o} sofa)")).collect(),
+        // The two tasks that undo others' tidying, so the home never settles for good.
+        "prepare-breakfast" => vec![
+            "(exists (?f - food) (at ?f dining-table))".into(),
+            "(exists (?d - dishware) (at ?d dining-table))".into(),
+        ],
+        "set-up-desk" => vec![
+            "(exists (?s - stationery) (at ?s desk))".into(),
+            "(exists (?d - dishware) (at ?d desk))".into(),
+        ],
+        "tidy-containers" => of("stationery")
+            .map(|o| format!("(at {o} drawer)"))
+            .chain(["(not (open drawer))".into()])
+            .collect(),
+        other => unreachable!("home task `{other}` has no goal"),
+    };
+    format!("(and {} (hand-free {}))", lits.join(" "), task.robot)
+}

@@ -1,0 +1,151 @@
+//! Persistent task sequences: tasks arrive one at a time, each from a robot's responsibilities;
+//! the terminal state of one task is the start of the next.
+
+use crate::error::CoreError;
+use crate::gen::rng;
+use crate::policy::{Policy, StepContext};
+use crate::task::Task;
+use crate::world::World;
+use rand::seq::SliceRandom;
+use rand::Rng;
+use serde::Serialize;
+use web_time::Instant;
+
+/// What a task costs when no plan is found for it, in tenths of a second (400 s: four help
+/// calls). The task is then skipped and the world left as it was.
+pub const FAILED_TASK_COST: u64 = 4000;
+
+/// One task of a sequence, as it went.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StepRecord {
+    /// Position in the sequence, from 1.
+    pub step: usize,
+    /// The robot that acted.
+    pub robot: String,
+    /// The task, e.g. `serve-food table1`.
+    pub task: String,
+    /// Its cost in seconds ([`FAILED_TASK_COST`] if no plan was found).
+    pub cost: f64,
+    /// How many `help-*` actions the plan used.
+    pub help_calls: usize,
+    /// Whether no plan was found.
+    pub failed: bool,
+    /// The plan, `(action arg ...)` per step.
+    pub plan: Vec<String>,
+    /// Time the policy took, in milliseconds.
+    pub planner_ms: f64,
+}
+
+/// A whole sequence.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SequenceResult {
+    /// The world kind.
+    pub world: String,
+    /// The world's seed (also the sequence's).
+    pub seed: u64,
+    /// The robots present.
+    pub robots: Vec<String>,
+    /// The policy.
+    pub policy: String,
+    /// Sum of the step costs, in seconds.
+    pub total_cost: f64,
+    /// Total help calls.
+    pub help_calls: usize,
+    /// The steps.
+    pub steps: Vec<StepRecord>,
+}
+
+/// Draws the sequence: `n` tasks per robot in random order, each from that robot's
+/// responsibilities. It depends only on the world, the robots and the seed, so every policy
+/// meets the same tasks.
+pub fn draw_sequence(world: &World, robots: &[String], n: usize, seed: u64) -> Result<Vec<Task>, CoreError> {
+    if robots.is_empty() {
+        return Err(CoreError::NoRobots);
+    }
+    let r = &mut rng(seed, 7);
+    let mut order: Vec<&String> = robots.iter().flat_map(|robot| std::iter::repeat_n(robot, n)).collect();
+    order.shuffle(r);
+    order
+        .into_iter()
+        .map(|robot| Ok(world.responsibilities(robot)?.draw(r.random::<f64>()).clone()))
+        .collect()
+}
+
+/// Runs a sequence of `tasks_per_robot` tasks per robot present under `policy`.
+pub fn simulate(
+    world: &World,
+    robots_present: &[String],
+    tasks_per_robot: usize,
+    policy: &mut dyn Policy,
+    seed: u64,
+) -> Result<SequenceResult, CoreError> {
+    let tasks = draw_sequence(world, robots_present, tasks_per_robot, seed)?;
+    run_sequence(world, robots_present, &tasks, policy, seed)
+}
+
+/// Runs the given tasks in order.
+pub fn run_sequence(
+    world: &World,
+    robots_present: &[String],
+    tasks: &[Task],
+    policy: &mut dyn Policy,
+    seed: u64,
+) -> Result<SequenceResult, CoreError> {
+    let grounded = world.grounded()?;
+    let mut state = world.initial_state(robots_present)?;
+    let mut steps = Vec::with_capacity(tasks.len());
+    for (i, task) in tasks.iter().enumerate() {
+        let start = world.with_acting(&state, &task.robot)?;
+        let goal = world.goal(task)?;
+        let ctx = StepContext {
+            world,
+            grounded: &grounded,
+            state: &start,
+            task,
+            goal: &goal,
+            present: robots_present,
+            is_last: i + 1 == tasks.len(),
+        };
+        let clock = Instant::now();
+        let decision = policy.decide(&ctx);
+        let planner_ms = clock.elapsed().as_secs_f64() * 1e3;
+        let record = match decision {
+            Some(d) => {
+                let plan: Vec<String> =
+                    d.plan.names(grounded.task()).into_iter().map(str::to_string).collect();
+                let help_calls = plan.iter().filter(|s| s.starts_with("(help-")).count();
+                state = d.end;
+                StepRecord {
+                    step: i + 1,
+                    robot: task.robot.clone(),
+                    task: task.to_string(),
+                    cost: d.plan.cost as f64 / 10.0,
+                    help_calls,
+                    failed: false,
+                    plan,
+                    planner_ms,
+                }
+            }
+            None => StepRecord {
+                step: i + 1,
+                robot: task.robot.clone(),
+                task: task.to_string(),
+                cost: FAILED_TASK_COST as f64 / 10.0,
+                help_calls: 0,
+                failed: true,
+                plan: Vec::new(),
+                planner_ms,
+            },
+        };
+        steps.push(record);
+    }
+    Ok(SequenceResult {
+        world: world.kind.name().to_string(),
+        seed,
+        robots: robots_present.to_vec(),
+        policy: policy.name().to_string(),
+        total_cost: steps.iter().map(|s| s.cost).sum(),
+        help_calls: steps.iter().map(|s| s.help_calls).sum(),
+        steps,
+    })
+}
