@@ -50,7 +50,7 @@ pub fn task_search_portfolio() -> [SearchOptions; 2] {
         SearchOptions {
             algorithm: Algorithm::Astar,
             weight: 2,
-            max_expansions: 10_000,
+            max_expansions: 2_000,
             time_limit: Some(Duration::from_secs(10)),
             ..SearchOptions::default()
         },

@@ -1,0 +1,138 @@
+//! The worlds: many distinct layouts from seeds, every task solvable where a sequence starts,
+//! PDDL export equivalent to the direct grounding, reproducible sequences.
+
+use courtesy_core::policy::plan_task;
+use courtesy_core::{draw_sequence, simulate, Myopic, World, WorldKind};
+use courtesy_pddl::{parse_domain, parse_problem, Source};
+use courtesy_planner::Grounded;
+use std::collections::HashSet;
+
+const KINDS: [WorldKind; 2] = [WorldKind::Restaurant, WorldKind::Home];
+
+#[test]
+fn a_thousand_seeds_give_a_thousand_different_worlds() {
+    for kind in KINDS {
+        let mut seen = HashSet::new();
+        for seed in 0..1000 {
+            let w = World::generate(kind, seed);
+            let signature = format!("{:?}{:?}{:?}", w.layout, w.init, w.objects);
+            assert!(seen.insert(signature), "{} seed {seed} repeats an earlier world", kind.name());
+        }
+    }
+}
+
+/// The shortest walk from `a` to `b` through some door (sampled every 5 cm), in metres.
+fn via_a_door(w: &World, a: courtesy_core::layout::Point, b: courtesy_core::layout::Point) -> f64 {
+    let mut best = f64::INFINITY;
+    for d in &w.layout.doors {
+        for k in 0..=20 {
+            let t = k as f64 / 20.0;
+            let (x, y) = (d.a.x + t * (d.b.x - d.a.x), d.a.y + t * (d.b.y - d.a.y));
+            best = best.min((a.x - x).hypot(a.y - y) + (x - b.x).hypot(y - b.y));
+        }
+    }
+    best
+}
+
+#[test]
+fn walking_times_are_symmetric_and_go_around_walls() {
+    // Paths run between 25 cm grid cells, so they may be up to half a cell diagonal shorter at
+    // each end than between the fixtures' exact points.
+    let slack = 0.36;
+    for kind in KINDS {
+        for seed in 0..50 {
+            let w = World::generate(kind, seed);
+            let f = &w.layout.fixtures;
+            for i in 0..f.len() {
+                for j in 0..f.len() {
+                    let metres = w.travel[i][j] as f64 / 10.0;
+                    assert!(w.travel[i][j].abs_diff(w.travel[j][i]) <= 1, "asymmetric");
+                    let straight = (f[i].pos.x - f[j].pos.x).hypot(f[i].pos.y - f[j].pos.y);
+                    let bound = if f[i].room == f[j].room { straight } else { via_a_door(&w, f[i].pos, f[j].pos) };
+                    assert!(
+                        metres >= bound - slack,
+                        "{} seed {seed}: {} -> {} is {metres} m, but at least {bound:.2} m around walls",
+                        kind.name(),
+                        f[i].name,
+                        f[j].name
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// Plans every task of every robot from the initial states of 200 worlds, all robots present.
+fn every_task_solvable(kind: WorldKind) {
+    for seed in 0..200 {
+        let world = World::generate(kind, seed);
+        let robots = world.robot_ids();
+        let g = world.grounded().unwrap();
+        let init = world.initial_state(&robots).unwrap();
+        for resp in &world.responsibilities {
+            let start = world.with_acting(&init, &resp.robot).unwrap();
+            for (task, _) in &resp.tasks {
+                let goal = world.goal(task).unwrap();
+                assert!(plan_task(&g, &start, &goal).is_some(), "{} seed {seed}: `{task}` by {} has no plan", kind.name(), resp.robot);
+            }
+        }
+    }
+}
+
+#[test]
+fn every_restaurant_task_is_solvable_from_every_initial_state() {
+    every_task_solvable(WorldKind::Restaurant);
+}
+
+#[test]
+fn every_home_task_is_solvable_from_every_initial_state() {
+    every_task_solvable(WorldKind::Home);
+}
+
+#[test]
+fn the_exported_pddl_is_the_same_task_as_the_direct_grounding() {
+    for kind in KINDS {
+        for seed in [1, 2] {
+            let world = World::generate(kind, seed);
+            let robots = world.robot_ids();
+            let g = world.grounded().unwrap();
+            let init = world.initial_state(&robots).unwrap();
+            for resp in &world.responsibilities {
+                let start = world.with_acting(&init, &resp.robot).unwrap();
+                for (task, _) in resp.tasks.iter().take(4) {
+                    let direct = plan_task(&g, &start, &world.goal(task).unwrap()).unwrap();
+                    let d = parse_domain(&Source::new("domain.pddl", kind.domain_text())).unwrap();
+                    let text = world.problem_text(&start, task).unwrap();
+                    let p = parse_problem(&Source::new("problem.pddl", text), &d).unwrap();
+                    let exported = Grounded::new(d, p).unwrap();
+                    let plan = plan_task(&exported, exported.init(), exported.goal()).unwrap();
+                    assert_eq!(plan.cost, direct.cost, "{} seed {seed} `{task}`", kind.name());
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn sequences_are_reproducible_and_the_same_for_every_policy() {
+    let world = World::generate(WorldKind::Restaurant, 3);
+    let robots: Vec<String> = vec!["cook".into(), "cleaner".into()];
+    let a = draw_sequence(&world, &robots, 10, 11).unwrap();
+    assert_eq!(a, draw_sequence(&world, &robots, 10, 11).unwrap());
+    assert_ne!(a, draw_sequence(&world, &robots, 10, 12).unwrap());
+    assert_eq!(a.len(), 20);
+    assert_eq!(a.iter().filter(|t| t.robot == "cook").count(), 10);
+    let r1 = simulate(&world, &robots, 5, &mut Myopic, 4).unwrap();
+    let r2 = simulate(&world, &robots, 5, &mut Myopic, 4).unwrap();
+    assert_eq!(r1.total_cost, r2.total_cost);
+    assert_eq!(r1.steps.iter().map(|s| &s.plan).collect::<Vec<_>>(), r2.steps.iter().map(|s| &s.plan).collect::<Vec<_>>());
+}
+
+#[test]
+fn unknown_robots_and_tasks_are_named_errors() {
+    let world = World::generate(WorldKind::Home, 0);
+    let e = simulate(&world, &["kitchen".into(), "butler".into()], 2, &mut Myopic, 0).unwrap_err();
+    assert!(e.to_string().contains("unknown robot `butler`") && e.to_string().contains("kitchen, living"), "{e}");
+    let e = world.task("living", "make-pasta", &[]).unwrap_err();
+    assert!(e.to_string().contains("clear-sofa"), "{e}");
+}
