@@ -10,6 +10,6 @@ echo "== native tests (cargo test --workspace)"
 cargo test --workspace
 
 echo "== browser tests (wasm-pack test --headless --chrome)"
-for crate in crates/planner; do
+for crate in crates/planner crates/core; do
   wasm-pack test --headless --chrome "$crate"
 done

@@ -10,7 +10,8 @@ use courtesy_scenarios::{read, root};
 
 fn fixture_plan(problem: &str, drop_present: Option<&str>) -> Option<Vec<String>> {
     let domain = parse_domain(&read(&root().join("../domains/restaurant/domain.pddl"))).unwrap();
-    let mut problem = parse_problem(&read(&root().join("fixtures/restaurant").join(problem)), &domain).unwrap();
+    let mut problem =
+        parse_problem(&read(&root().join("fixtures/restaurant").join(problem)), &domain).unwrap();
     if let Some(robot) = drop_present {
         problem.init.retain(|a| !(a.predicate == "present" && a.to_string() == format!("(present {robot})")));
     }
@@ -49,7 +50,11 @@ fn the_myopic_cook_leaves_cooked_oats_in_a_dirty_pan_on_the_stove() {
         assert!(!step.failed, "seed {seed}: make-oats must be solvable from the initial state");
         let Some(cook) = step.plan.iter().find(|s| s.starts_with("(cook cook ")) else { continue };
         let pan = cook.split_whitespace().nth(2).unwrap();
-        assert!(!step.plan.iter().any(|s| s.starts_with(&format!("(pick cook {pan} stove"))), "seed {seed}: {:#?}", step.plan);
+        assert!(
+            !step.plan.iter().any(|s| s.starts_with(&format!("(pick cook {pan} stove"))),
+            "seed {seed}: {:#?}",
+            step.plan
+        );
         checked += 1;
     }
     assert!(checked >= 5, "only {checked} of 10 seeds cooked oats");

@@ -48,7 +48,8 @@ fn walking_times_are_symmetric_and_go_around_walls() {
                     let metres = w.travel[i][j] as f64 / 10.0;
                     assert!(w.travel[i][j].abs_diff(w.travel[j][i]) <= 1, "asymmetric");
                     let straight = (f[i].pos.x - f[j].pos.x).hypot(f[i].pos.y - f[j].pos.y);
-                    let bound = if f[i].room == f[j].room { straight } else { via_a_door(&w, f[i].pos, f[j].pos) };
+                    let bound =
+                        if f[i].room == f[j].room { straight } else { via_a_door(&w, f[i].pos, f[j].pos) };
                     assert!(
                         metres >= bound - slack,
                         "{} seed {seed}: {} -> {} is {metres} m, but at least {bound:.2} m around walls",
@@ -73,7 +74,12 @@ fn every_task_solvable(kind: WorldKind) {
             let start = world.with_acting(&init, &resp.robot).unwrap();
             for (task, _) in &resp.tasks {
                 let goal = world.goal(task).unwrap();
-                assert!(plan_task(&g, &start, &goal).is_some(), "{} seed {seed}: `{task}` by {} has no plan", kind.name(), resp.robot);
+                assert!(
+                    plan_task(&g, &start, &goal).is_some(),
+                    "{} seed {seed}: `{task}` by {} has no plan",
+                    kind.name(),
+                    resp.robot
+                );
             }
         }
     }
@@ -125,14 +131,20 @@ fn sequences_are_reproducible_and_the_same_for_every_policy() {
     let r1 = simulate(&world, &robots, 5, &mut Myopic, 4).unwrap();
     let r2 = simulate(&world, &robots, 5, &mut Myopic, 4).unwrap();
     assert_eq!(r1.total_cost, r2.total_cost);
-    assert_eq!(r1.steps.iter().map(|s| &s.plan).collect::<Vec<_>>(), r2.steps.iter().map(|s| &s.plan).collect::<Vec<_>>());
+    assert_eq!(
+        r1.steps.iter().map(|s| &s.plan).collect::<Vec<_>>(),
+        r2.steps.iter().map(|s| &s.plan).collect::<Vec<_>>()
+    );
 }
 
 #[test]
 fn unknown_robots_and_tasks_are_named_errors() {
     let world = World::generate(WorldKind::Home, 0);
     let e = simulate(&world, &["kitchen".into(), "butler".into()], 2, &mut Myopic, 0).unwrap_err();
-    assert!(e.to_string().contains("unknown robot `butler`") && e.to_string().contains("kitchen, living"), "{e}");
+    assert!(
+        e.to_string().contains("unknown robot `butler`") && e.to_string().contains("kitchen, living"),
+        "{e}"
+    );
     let e = world.task("living", "make-pasta", &[]).unwrap_err();
     assert!(e.to_string().contains("clear-sofa"), "{e}");
 }

@@ -11,6 +11,7 @@
 ; wash, restock, cook), an idle robot that is present, (present ?h), can be called to do that
 ; one step: the help-* actions, at 100 s each.
 ;
+; Acting on an item at a place (pick, place, pour, plate) needs the robot to reach that place.
 ; Costs are tenths of a second: move = travel time between the two fixtures, other actions 1 s,
 ; help 100 s.
 (define (domain restaurant)
@@ -74,14 +75,14 @@
   (:action pour-into-pan
     :parameters (?r - robot ?b - box ?f - food ?p - pan ?l - location)
     :precondition (and (acting ?r) (holding ?r ?b) (box-of ?b ?f) (not (empty ?b)) (needs-cooking ?f)
-                       (robot-at ?r ?l) (at ?p ?l) (not (dirty ?p)) (not (contains ?p ?f)))
+                       (robot-at ?r ?l) (can-reach ?r ?l) (at ?p ?l) (not (dirty ?p)) (not (contains ?p ?f)))
     :effect (and (contains ?p ?f) (empty ?b) (increase (total-cost) 10)))
 
   ; Sauce, milk and coffee go straight into a clean dish.
   (:action pour-into-dish
     :parameters (?r - robot ?b - box ?f - food ?d - dish ?l - location)
     :precondition (and (acting ?r) (holding ?r ?b) (box-of ?b ?f) (not (empty ?b)) (not (needs-cooking ?f))
-                       (robot-at ?r ?l) (at ?d ?l) (not (dirty ?d)) (not (contains ?d ?f)))
+                       (robot-at ?r ?l) (can-reach ?r ?l) (at ?d ?l) (not (dirty ?d)) (not (contains ?d ?f)))
     :effect (and (contains ?d ?f) (empty ?b) (increase (total-cost) 10)))
 
   (:action cook
@@ -94,7 +95,7 @@
   (:action plate
     :parameters (?r - robot ?p - pan ?f - food ?d - dish ?l - location)
     :precondition (and (acting ?r) (holding ?r ?p) (cooked ?p) (contains ?p ?f)
-                       (robot-at ?r ?l) (at ?d ?l) (not (dirty ?d)) (not (contains ?d ?f)))
+                       (robot-at ?r ?l) (can-reach ?r ?l) (at ?d ?l) (not (dirty ?d)) (not (contains ?d ?f)))
     :effect (and (contains ?d ?f) (not (contains ?p ?f)) (not (cooked ?p))
                  (increase (total-cost) 10)))
 

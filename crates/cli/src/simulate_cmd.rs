@@ -22,7 +22,12 @@ pub struct SimulateArgs {
     /// The policy (only `myopic` for now).
     #[arg(long, default_value = "myopic")]
     pub policy: String,
-    /// Print JSON: `{"total_cost", "steps": [{"robot", "task", "cost", "help_calls", "plan"}]}`.
+    /// Run this many sequences, in worlds and with sequences seeded `seed`, `seed + 1`, ...,
+    /// and print a summary (mean cost, planner time per task, wall time) instead of the steps.
+    #[arg(long, default_value_t = 1)]
+    pub sequences: u64,
+    /// Print JSON: `{"total_cost", "steps": [{"robot", "task", "cost", "help_calls", "plan"}]}`
+    /// (with --sequences > 1: the summary and every sequence's result).
     #[arg(long)]
     pub json: bool,
 }
@@ -40,6 +45,9 @@ pub fn run(args: &SimulateArgs) -> Result<(String, i32), Failure> {
         "myopic" => Myopic,
         other => return Err(Failure::input(format!("unknown policy `{other}`: expected `myopic`"))),
     };
+    if args.sequences > 1 {
+        return summary(args, kind, &robots, &mut policy);
+    }
     let result = simulate(&world, &robots, args.tasks_per_robot, &mut policy, args.seed)
         .map_err(|e| Failure::input(e.to_string()))?;
     if args.json {
@@ -68,5 +76,60 @@ pub fn run(args: &SimulateArgs) -> Result<(String, i32), Failure> {
         );
     }
     let _ = writeln!(out, "total cost {:.1} s, {} help calls", result.total_cost, result.help_calls);
+    Ok((out, 0))
+}
+
+fn summary(
+    args: &SimulateArgs,
+    kind: WorldKind,
+    robots: &[String],
+    policy: &mut dyn courtesy_core::Policy,
+) -> Result<(String, i32), Failure> {
+    let clock = std::time::Instant::now();
+    let mut results = Vec::new();
+    for seed in args.seed..args.seed + args.sequences {
+        let world = World::generate(kind, seed);
+        let r = simulate(&world, robots, args.tasks_per_robot, policy, seed)
+            .map_err(|e| Failure::input(e.to_string()))?;
+        eprint!("\rsequence {}/{}", results.len() + 1, args.sequences);
+        results.push(r);
+    }
+    eprintln!();
+    let wall = clock.elapsed().as_secs_f64();
+    let n = results.len() as f64;
+    let tasks: usize = results.iter().map(|r| r.steps.len()).sum();
+    let planner_ms: f64 = results.iter().flat_map(|r| &r.steps).map(|s| s.planner_ms).sum();
+    let mut per_task: Vec<f64> = results.iter().flat_map(|r| &r.steps).map(|s| s.planner_ms).collect();
+    per_task.sort_by(f64::total_cmp);
+    let median = per_task[per_task.len() / 2];
+    let mean_cost = results.iter().map(|r| r.total_cost).sum::<f64>() / n;
+    let help = results.iter().map(|r| r.help_calls).sum::<usize>() as f64 / n;
+    let failed = results.iter().flat_map(|r| &r.steps).filter(|s| s.failed).count();
+    if args.json {
+        let v = serde_json::json!({
+            "world": kind.name(), "robots": robots, "policy": policy.name(), "sequences": results.len(),
+            "tasks_per_robot": args.tasks_per_robot, "mean_total_cost": mean_cost, "mean_help_calls": help,
+            "failed_tasks": failed, "mean_planner_ms_per_task": planner_ms / tasks as f64,
+            "median_planner_ms_per_task": median, "wall_s": wall, "results": results,
+        });
+        return Ok((serde_json::to_string_pretty(&v).expect("json") + "\n", 0));
+    }
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "{} sequences of {} tasks in the {} world, robots {}, policy {}",
+        results.len(),
+        tasks / results.len(),
+        kind.name(),
+        robots.join(","),
+        policy.name()
+    );
+    let _ =
+        writeln!(out, "mean total cost {mean_cost:.1} s, mean help calls {help:.2}, failed tasks {failed}");
+    let _ = writeln!(
+        out,
+        "planner time per task: mean {:.2} ms, median {median:.2} ms; wall time {wall:.1} s",
+        planner_ms / tasks as f64
+    );
     Ok((out, 0))
 }

@@ -113,3 +113,95 @@ fn a_bad_option_value_is_refused() {
     assert_ne!(code, 0);
     assert!(stderr.contains("positive number of seconds"), "{stderr}");
 }
+
+#[test]
+fn world_exports_pddl_that_plans() {
+    let dir = std::env::temp_dir().join(format!("courtesy-export-{}", std::process::id()));
+    let d = dir.display().to_string();
+    let (code, stdout, stderr) = run(&[
+        "world",
+        "--kind",
+        "restaurant",
+        "--seed",
+        "7",
+        "--task",
+        "serve-food",
+        "--arg",
+        "table1",
+        "--robot",
+        "server",
+        "--export",
+        &d,
+    ]);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let (domain, problem) = (dir.join("domain.pddl"), dir.join("problem.pddl"));
+    let (code, stdout, _) = run(&[
+        "plan",
+        "--domain",
+        domain.to_str().unwrap(),
+        "--problem",
+        problem.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{stdout}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert!(v["plan"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|s| s.as_str().unwrap().contains("server") || s.as_str().unwrap().starts_with("(help-")));
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn world_svg_and_unknown_names() {
+    let svg = std::env::temp_dir().join(format!("courtesy-{}.svg", std::process::id()));
+    let (code, _, _) = run(&["world", "--kind", "home", "--seed", "3", "--svg", svg.to_str().unwrap()]);
+    assert_eq!(code, 0);
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.starts_with("<svg") && text.contains("living-room") && text.contains("sofa"));
+    std::fs::remove_file(svg).ok();
+    let (code, _, stderr) = run(&["world", "--kind", "castle"]);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("unknown world `castle`"), "{stderr}");
+    let (code, _, stderr) =
+        run(&["world", "--kind", "restaurant", "--task", "fly", "--robot", "cook", "--export", "/tmp/x"]);
+    assert_eq!(code, 1);
+    assert!(
+        stderr.contains("`fly` is not among the responsibilities of `cook`") && stderr.contains("make-pasta"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn simulate_json_has_the_documented_fields() {
+    let (code, stdout, stderr) = run(&[
+        "simulate",
+        "--world",
+        "restaurant",
+        "--robots",
+        "cook,cleaner",
+        "--tasks-per-robot",
+        "2",
+        "--seed",
+        "7",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let steps = v["steps"].as_array().unwrap();
+    assert_eq!(steps.len(), 4);
+    let sum: f64 = steps.iter().map(|s| s["cost"].as_f64().unwrap()).sum();
+    assert!((sum - v["total_cost"].as_f64().unwrap()).abs() < 1e-6);
+    for s in steps {
+        assert!(
+            s["robot"].is_string()
+                && s["task"].is_string()
+                && s["help_calls"].is_u64()
+                && s["plan"].is_array()
+        );
+    }
+    let (code, _, stderr) = run(&["simulate", "--world", "restaurant", "--robots", "cook,chef"]);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("unknown robot `chef`") && stderr.contains("cook, server, cleaner"), "{stderr}");
+}

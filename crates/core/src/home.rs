@@ -105,8 +105,13 @@ fn layout(seed: u64) -> (Layout, Vec<Vec<(&'static str, bool)>>) {
     for (ri, room) in rooms.iter().enumerate() {
         let door_points: Vec<Point> =
             doors.iter().map(|d| Point { x: (d.a.x + d.b.x) / 2.0, y: (d.a.y + d.b.y) / 2.0 }).collect();
-        let mut slots = wall_slots(room, 0.9, &door_points);
         let list = fixtures_of(&room.name, has_office);
+        // As far apart as the room allows.
+        let mut slots = [1.4, 1.2, 1.0, 0.8, 0.6]
+            .iter()
+            .map(|&spacing| wall_slots(room, spacing, &door_points))
+            .find(|s| s.len() >= list.len())
+            .expect("every room has room for its fixtures at 0.6 m spacing");
         for &(name, _) in &list {
             let pos = take(r, &mut slots);
             fixtures.push(Fixture { name: name.into(), class: name.into(), room: ri, pos, high: false });

@@ -43,9 +43,18 @@ pub trait Policy {
 
 /// The searches every policy uses for one task, tried in turn: weighted A* (w = 2) with h_FF,
 /// close to the paper's "ff-astar" in plan cost and far faster on long tasks; then, if it runs
-/// out of expansions, lazy greedy search with h_FF and preferred operators, which finds plans
-/// for the long help-laden tasks that A* cannot finish.
-pub fn task_search_portfolio() -> [SearchOptions; 2] {
+/// out of expansions, eager greedy search with unit-cost h_FF and preferred operators, which
+/// finds plans for the long help-laden tasks that A* cannot finish (with real costs the 100 s
+/// help actions flatten the heuristic into plateaus); last, lazy greedy search, which solves a
+/// few tasks on which eager search stalls.
+pub fn task_search_portfolio() -> [SearchOptions; 3] {
+    let greedy = |algorithm, max_expansions| SearchOptions {
+        algorithm,
+        unit_cost_heuristic: true,
+        max_expansions,
+        time_limit: Some(Duration::from_secs(10)),
+        ..SearchOptions::default()
+    };
     [
         SearchOptions {
             algorithm: Algorithm::Astar,
@@ -54,12 +63,8 @@ pub fn task_search_portfolio() -> [SearchOptions; 2] {
             time_limit: Some(Duration::from_secs(10)),
             ..SearchOptions::default()
         },
-        SearchOptions {
-            algorithm: Algorithm::LazyGbfs,
-            max_expansions: 200_000,
-            time_limit: Some(Duration::from_secs(20)),
-            ..SearchOptions::default()
-        },
+        greedy(Algorithm::Gbfs, 20_000),
+        greedy(Algorithm::LazyGbfs, 50_000),
     ]
 }
 

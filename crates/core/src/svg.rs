@@ -4,7 +4,7 @@
 use crate::world::World;
 use std::fmt::Write;
 
-const SCALE: f64 = 60.0; // pixels per metre
+const SCALE: f64 = 85.0; // pixels per metre
 const PAD: f64 = 20.0;
 
 fn esc(s: &str) -> String {
@@ -59,13 +59,15 @@ pub fn render(world: &World, facts: Option<&[String]>) -> String {
     }
     for f in &world.layout.fixtures {
         let (x, y) = (px(f.pos.x), px(f.pos.y));
+        // Labels go left of fixtures by a room's east wall, so they stay inside the room.
+        let east = world.layout.rooms.get(f.room).is_some_and(|r| r.max.x - f.pos.x < 1.6);
+        let (tx, anchor) = if east { (x - 14.0, "end") } else { (x + 14.0, "start") };
         let fill = if f.high { "#d9c7a5" } else { "#c7d9e8" };
         let _ = writeln!(
             s,
-            r##"<rect x="{:.1}" y="{:.1}" width="22" height="22" rx="3" fill="{fill}" stroke="#555"/><text x="{:.1}" y="{:.1}" font-weight="bold">{}</text>"##,
+            r##"<rect x="{:.1}" y="{:.1}" width="22" height="22" rx="3" fill="{fill}" stroke="#555"/><text x="{tx:.1}" y="{:.1}" text-anchor="{anchor}" font-weight="bold">{}</text>"##,
             x - 11.0,
             y - 11.0,
-            x + 14.0,
             y - 2.0,
             esc(&f.name)
         );
@@ -104,8 +106,7 @@ pub fn render(world: &World, facts: Option<&[String]>) -> String {
             let cy = y - 24.0 - 16.0 * k as f64;
             let _ = writeln!(
                 s,
-                r##"<circle cx="{x:.1}" cy="{cy:.1}" r="7" fill="#2a7"/><text x="{:.1}" y="{:.1}" fill="#175">{}</text>"##,
-                x + 10.0,
+                r##"<circle cx="{x:.1}" cy="{cy:.1}" r="7" fill="#2a7"/><text x="{tx:.1}" y="{:.1}" text-anchor="{anchor}" fill="#175">{}</text>"##,
                 cy + 4.0,
                 esc(&label)
             );

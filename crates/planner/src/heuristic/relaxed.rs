@@ -41,11 +41,12 @@ pub struct RelaxedTask {
 impl RelaxedTask {
     /// The relaxation of `task`.
     pub fn new(task: &Task) -> RelaxedTask {
-        Self::restricted(task, &vec![true; task.operators.len()])
+        Self::restricted(task, &vec![true; task.operators.len()], false)
     }
 
-    /// The relaxation of `task` with only the operators for which `keep` is true.
-    pub fn restricted(task: &Task, keep: &[bool]) -> RelaxedTask {
+    /// The relaxation of `task` with only the operators for which `keep` is true; with
+    /// `unit_costs`, every operator costs 1 in it (the heuristic then counts actions).
+    pub fn restricted(task: &Task, keep: &[bool], unit_costs: bool) -> RelaxedTask {
         let mut r = RelaxedTask {
             num_facts: task.num_facts(),
             pre_start: vec![0],
@@ -77,7 +78,7 @@ impl RelaxedTask {
                 r.eff.extend_from_slice(adds);
                 r.eff_start.push(r.eff.len() as u32);
                 r.op.push(i as OpId);
-                r.cost.push(o.cost);
+                r.cost.push(if unit_costs { 1 } else { o.cost });
             };
             let base = literals(&o.pre.pos, &o.pre.neg);
             push(base.clone(), &literals(&o.add, &o.del));

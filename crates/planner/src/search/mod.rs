@@ -55,6 +55,10 @@ pub struct SearchOptions {
     pub time_limit: Option<Duration>,
     /// A*'s heuristic weight w in f = g + w·h (1: plain A*).
     pub weight: u32,
+    /// Whether the heuristic counts every action as cost 1 (Fast Downward's `cost_type=one`).
+    /// Greedy searches often do better so when a few actions are far costlier than the rest;
+    /// plan costs are still the real ones.
+    pub unit_cost_heuristic: bool,
 }
 
 impl Default for SearchOptions {
@@ -67,6 +71,7 @@ impl Default for SearchOptions {
             max_states: 10_000_000,
             time_limit: Some(Duration::from_secs(60)),
             weight: 1,
+            unit_cost_heuristic: false,
         }
     }
 }
@@ -240,11 +245,13 @@ impl Limits {
 }
 
 /// The relaxation and successor generator restricted to the operators relaxed-reachable from
-/// `init`, when that leaves out at least a fifth of them (otherwise the shared ones serve).
+/// `init`, when that leaves out at least a fifth of them or the heuristic wants unit costs
+/// (otherwise the shared ones serve).
 fn relevant_operators(
     task: &Task,
     relaxed: &crate::heuristic::RelaxedTask,
     init: &State,
+    unit_costs: bool,
 ) -> Option<(crate::heuristic::RelaxedTask, SuccessorGenerator)> {
     let nowhere = crate::task::Goal { alternatives: Vec::new() };
     let mut exploration =
@@ -256,11 +263,11 @@ fn relevant_operators(
         .map(|o| relaxed.literals(&o.pre).iter().all(|&f| exploration.reached(f)))
         .collect();
     let kept = keep.iter().filter(|&&k| k).count();
-    if kept * 5 > task.operators.len() * 4 {
+    if kept * 5 > task.operators.len() * 4 && !unit_costs {
         return None;
     }
     Some((
-        crate::heuristic::RelaxedTask::restricted(task, &keep),
+        crate::heuristic::RelaxedTask::restricted(task, &keep, unit_costs),
         SuccessorGenerator::restricted(task, &keep),
     ))
 }
@@ -277,7 +284,7 @@ pub fn search(
     let start = Instant::now();
     // Operators that cannot apply in any state reachable from `init` (relaxed reachability:
     // e.g. another robot's actions while one robot acts) are left out of this search.
-    let local = relevant_operators(task, relaxed, init);
+    let local = relevant_operators(task, relaxed, init, options.unit_cost_heuristic);
     let (relaxed, successors) = match &local {
         Some((r, s)) => (r, s),
         None => (relaxed, successors),
