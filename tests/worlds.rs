@@ -2,9 +2,9 @@
 //! PDDL export equivalent to the direct grounding, reproducible sequences.
 
 use courtesy_core::policy::plan_task;
-use courtesy_core::{draw_sequence, simulate, Myopic, World, WorldKind};
+use courtesy_core::{draw_sequence, simulate, Myopic, Task, World, WorldKind};
 use courtesy_pddl::{parse_domain, parse_problem, Source};
-use courtesy_planner::Grounded;
+use courtesy_planner::{Grounded, State};
 use std::collections::HashSet;
 
 const KINDS: [WorldKind; 2] = [WorldKind::Restaurant, WorldKind::Home];
@@ -63,24 +63,27 @@ fn walking_times_are_symmetric_and_go_around_walls() {
     }
 }
 
-/// Plans every task of every robot from the initial states of 200 worlds, all robots present.
+/// Every task of every robot with the world's initial state (all robots present, the task's
+/// robot acting).
+fn initial_tasks(world: &World) -> Vec<(Task, State)> {
+    let init = world.initial_state(&world.robot_ids()).unwrap();
+    let mut out = Vec::new();
+    for resp in &world.responsibilities {
+        let start = world.with_acting(&init, &resp.robot).unwrap();
+        out.extend(resp.tasks.iter().map(|(task, _)| (task.clone(), start.clone())));
+    }
+    out
+}
+
+/// Plans every task of every robot from the initial states of 200 worlds.
 fn every_task_solvable(kind: WorldKind) {
     for seed in 0..200 {
         let world = World::generate(kind, seed);
-        let robots = world.robot_ids();
         let g = world.grounded().unwrap();
-        let init = world.initial_state(&robots).unwrap();
-        for resp in &world.responsibilities {
-            let start = world.with_acting(&init, &resp.robot).unwrap();
-            for (task, _) in &resp.tasks {
-                let goal = world.goal(task).unwrap();
-                assert!(
-                    plan_task(&g, &start, &goal).is_some(),
-                    "{} seed {seed}: `{task}` by {} has no plan",
-                    kind.name(),
-                    resp.robot
-                );
-            }
+        for (task, start) in initial_tasks(&world) {
+            let goal = world.goal(&task).unwrap();
+            let found = plan_task(&g, &start, &goal).is_some();
+            assert!(found, "{} seed {seed}: `{task}` by {} has no plan", kind.name(), task.robot);
         }
     }
 }
@@ -100,20 +103,15 @@ fn the_exported_pddl_is_the_same_task_as_the_direct_grounding() {
     for kind in KINDS {
         for seed in [1, 2] {
             let world = World::generate(kind, seed);
-            let robots = world.robot_ids();
             let g = world.grounded().unwrap();
-            let init = world.initial_state(&robots).unwrap();
-            for resp in &world.responsibilities {
-                let start = world.with_acting(&init, &resp.robot).unwrap();
-                for (task, _) in resp.tasks.iter().take(4) {
-                    let direct = plan_task(&g, &start, &world.goal(task).unwrap()).unwrap();
-                    let d = parse_domain(&Source::new("domain.pddl", kind.domain_text())).unwrap();
-                    let text = world.problem_text(&start, task).unwrap();
-                    let p = parse_problem(&Source::new("problem.pddl", text), &d).unwrap();
-                    let exported = Grounded::new(d, p).unwrap();
-                    let plan = plan_task(&exported, exported.init(), exported.goal()).unwrap();
-                    assert_eq!(plan.cost, direct.cost, "{} seed {seed} `{task}`", kind.name());
-                }
+            for (task, start) in initial_tasks(&world).into_iter().step_by(3) {
+                let direct = plan_task(&g, &start, &world.goal(&task).unwrap()).unwrap();
+                let d = parse_domain(&Source::new("domain.pddl", kind.domain_text())).unwrap();
+                let text = world.problem_text(&start, &task).unwrap();
+                let p = parse_problem(&Source::new("problem.pddl", text), &d).unwrap();
+                let exported = Grounded::new(d, p).unwrap();
+                let plan = plan_task(&exported, exported.init(), exported.goal()).unwrap();
+                assert_eq!(plan.cost, direct.cost, "{} seed {seed} `{task}`", kind.name());
             }
         }
     }
