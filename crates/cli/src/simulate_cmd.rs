@@ -34,6 +34,9 @@ pub struct SimulateArgs {
 
 /// Runs `simulate`.
 pub fn run(args: &SimulateArgs) -> Result<(String, i32), Failure> {
+    if args.tasks_per_robot == 0 || args.sequences == 0 {
+        return Err(Failure::input("--tasks-per-robot and --sequences must be at least 1".into()));
+    }
     let kind: WorldKind =
         args.world.parse().map_err(|e: courtesy_core::CoreError| Failure::input(e.to_string()))?;
     let world = World::generate(kind, args.seed);

@@ -39,14 +39,7 @@ pub fn run(args: &ValidateArgs) -> Result<(String, i32), Failure> {
             exit::OK,
         ),
         Err(e) => {
-            let step = match &e {
-                courtesy_planner::validate::ValidationError::Goal { .. } => None,
-                courtesy_planner::validate::ValidationError::UnknownAction { step, .. }
-                | courtesy_planner::validate::ValidationError::Arity { step, .. }
-                | courtesy_planner::validate::ValidationError::BadArgument { step, .. }
-                | courtesy_planner::validate::ValidationError::Precondition { step, .. }
-                | courtesy_planner::validate::ValidationError::MissingCost { step, .. } => Some(*step),
-            };
+            let step = e.step();
             (
                 json!({"valid": false, "error": {"message": e.to_string(), "step": step}}),
                 format!("invalid: {e}\n"),

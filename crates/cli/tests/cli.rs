@@ -205,3 +205,12 @@ fn simulate_json_has_the_documented_fields() {
     assert_eq!(code, 1);
     assert!(stderr.contains("unknown robot `chef`") && stderr.contains("cook, server, cleaner"), "{stderr}");
 }
+
+#[test]
+fn simulate_refuses_empty_runs() {
+    let (code, _, stderr) = run(&["simulate", "--world", "home", "--tasks-per-robot", "0"]);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("at least 1"), "{stderr}");
+    let (code, _, _) = run(&["simulate", "--world", "home", "--sequences", "0"]);
+    assert_eq!(code, 1);
+}

@@ -83,6 +83,20 @@ pub enum ValidationError {
     },
 }
 
+impl ValidationError {
+    /// The failing step (from 1), or `None` when the plan ran but missed the goal.
+    pub fn step(&self) -> Option<usize> {
+        match self {
+            ValidationError::Goal { .. } => None,
+            ValidationError::UnknownAction { step, .. }
+            | ValidationError::Arity { step, .. }
+            | ValidationError::BadArgument { step, .. }
+            | ValidationError::Precondition { step, .. }
+            | ValidationError::MissingCost { step, .. } => Some(*step),
+        }
+    }
+}
+
 type GroundAtom = (String, Vec<String>);
 
 struct World<'a> {
