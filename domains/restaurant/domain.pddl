@@ -55,12 +55,14 @@
                  (increase (total-cost) (distance ?from ?to))))
 
   ; Taking a dish from a dining table clears it: the diners have eaten, the dish is dirty.
+; (Written forall-over-when, not when-over-forall, which Fast Downward's translator refuses.)
   (:action pick
     :parameters (?r - robot ?i - item ?l - location)
     :precondition (and (acting ?r) (robot-at ?r ?l) (can-reach ?r ?l) (at ?i ?l) (hand-free ?r))
     :effect (and (holding ?r ?i) (not (at ?i ?l)) (not (hand-free ?r))
                  (when (slot ?l) (not (occupied ?l)))
-                 (when (dining ?l) (and (dirty ?i) (forall (?f - food) (not (contains ?i ?f)))))
+                 (when (dining ?l) (dirty ?i))
+                 (forall (?f - food) (when (dining ?l) (not (contains ?i ?f))))
                  (increase (total-cost) 10)))
 
   (:action place
@@ -118,7 +120,8 @@
                        (not (can-reach ?r ?l)) (hand-free ?r))
     :effect (and (holding ?r ?i) (not (at ?i ?l)) (not (hand-free ?r))
                  (when (slot ?l) (not (occupied ?l)))
-                 (when (dining ?l) (and (dirty ?i) (forall (?f - food) (not (contains ?i ?f)))))
+                 (when (dining ?l) (dirty ?i))
+                 (forall (?f - food) (when (dining ?l) (not (contains ?i ?f))))
                  (increase (total-cost) 1000)))
 
   (:action help-wash
