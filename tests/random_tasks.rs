@@ -5,7 +5,7 @@
 //! (no grounder, no heuristic). Unsolvable verdicts are checked the same way.
 
 use courtesy_pddl::{parse_domain, parse_problem, Source};
-use courtesy_planner::plan::PlanStep;
+use courtesy_planner::plan::{steps_of, PlanStep};
 use courtesy_planner::validate::{simulate, validate};
 use courtesy_planner::{Algorithm, Grounded, HeuristicKind, Outcome, SearchOptions};
 use proptest::prelude::*;
@@ -181,11 +181,7 @@ proptest! {
                 let what = format!("{algorithm:?}({heuristic:?})\n{dt}\n{pt}");
                 match (outcome, truth) {
                     (Outcome::Solved(plan), Some(opt)) => {
-                        let steps: Vec<PlanStep> = plan.names(g.task()).iter().map(|n| {
-                            let inner = n.trim_matches(|c| c == '(' || c == ')');
-                            let mut w = inner.split_whitespace().map(str::to_string);
-                            PlanStep { action: w.next().unwrap(), args: w.collect(), line: 0 }
-                        }).collect();
+                        let steps = steps_of(&plan.names(g.task())).unwrap();
                         prop_assert_eq!(validate(&d, &p, &steps), Ok(plan.cost), "{}", what);
                         prop_assert!(plan.cost >= opt, "{}", what);
                         if algorithm == Algorithm::Astar && matches!(heuristic, HeuristicKind::Max | HeuristicKind::Blind) {

@@ -3,7 +3,7 @@
 //! planners' in the suite's `results.csv` (Fast Downward's `astar(ff())` by default).
 
 use crate::load::{load, Failure};
-use courtesy_planner::{plan::parse_plan, validate::validate, Grounded, Outcome};
+use courtesy_planner::{plan::steps_of, validate::validate, Grounded, Outcome};
 use serde_json::json;
 use std::collections::HashMap;
 use std::fmt::Write;
@@ -111,8 +111,7 @@ fn bench_one(args: &BenchArgs, dir: &Path, inst: &HashMap<String, String>) -> Re
         .collect();
     let (outcome, cost, valid) = match &first.outcome {
         Outcome::Solved(plan) => {
-            let text = courtesy_planner::plan::write_plan(&plan.names(grounded.task()), plan.cost, true);
-            let steps = parse_plan("plan", &text).expect("own plan text parses");
+            let steps = steps_of(&plan.names(grounded.task())).expect("operator names parse as plan steps");
             let valid = validate(&d, &p, &steps) == Ok(plan.cost);
             ("solved".to_string(), Some(plan.cost), valid)
         }

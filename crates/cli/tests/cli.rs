@@ -214,3 +214,33 @@ fn simulate_refuses_empty_runs() {
     let (code, _, _) = run(&["simulate", "--world", "home", "--sequences", "0"]);
     assert_eq!(code, 1);
 }
+
+#[test]
+fn bench_planner_reports_and_writes_json() {
+    let suite = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/ipc").display().to_string();
+    let json = std::env::temp_dir().join(format!("courtesy-bench-{}.json", std::process::id()));
+    let args = [
+        "bench-planner",
+        "--suite",
+        &suite,
+        "--filter",
+        "gripper/prob01",
+        "--repeat",
+        "1",
+        "--json",
+        json.to_str().unwrap(),
+    ];
+    let (code, stdout, _) = run(&args);
+    assert_eq!(code, 0);
+    assert!(
+        stdout.contains("| gripper | prob01 | 11 |") && stdout.contains("1/1 solved, 0 invalid plans"),
+        "{stdout}"
+    );
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let row = &v["instances"][0];
+    assert_eq!((row["cost"].as_u64(), row["valid"].as_bool()), (Some(11), Some(true)));
+    std::fs::remove_file(json).ok();
+    let (code, _, stderr) = run(&["bench-planner", "--suite", "/nonexistent"]);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("/nonexistent/instances.csv"), "{stderr}");
+}

@@ -65,6 +65,13 @@ pub fn parse_plan(file: &str, text: &str) -> Result<Vec<PlanStep>, PlanFormatErr
     Ok(steps)
 }
 
+/// The steps of a plan given as `(op arg ...)` strings, as [`crate::Plan::names`] returns them
+/// (numbered as lines 1, 2, ...), ready for [`crate::validate::validate`].
+pub fn steps_of<S: AsRef<str>>(names: &[S]) -> Result<Vec<PlanStep>, PlanFormatError> {
+    let text: Vec<&str> = names.iter().map(AsRef::as_ref).collect();
+    parse_plan("plan", &text.join("\n"))
+}
+
 /// Writes steps (`(op arg ...)` strings) and the cost line.
 pub fn write_plan<S: AsRef<str>>(steps: &[S], cost: u64, has_costs: bool) -> String {
     let mut out = String::new();
@@ -89,6 +96,7 @@ mod tests {
         assert_eq!(steps[1].to_string(), "(move rooma roomb)");
         let steps = parse_plan("p", "0.000: (Move A B) [1]\n\n; x\n").unwrap();
         assert_eq!(steps[0].args, vec!["a", "b"]);
+        assert_eq!(steps_of(&["(move rooma roomb)"]).unwrap()[0].args, vec!["rooma", "roomb"]);
         let e = parse_plan("p", "(a)\nmove a b\n").unwrap_err();
         assert_eq!((e.line, e.text.as_str()), (2, "move a b"));
     }
