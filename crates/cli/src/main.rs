@@ -2,11 +2,14 @@
 //!
 //! The native front end of Courtesy's planner core: solve PDDL tasks (`plan`), check plans
 //! (`validate`), benchmark the planner against reference figures (`bench-planner`), draw
-//! worlds (`world`) and run persistent task sequences in them (`simulate`).
+//! worlds (`world`), run persistent task sequences in them (`simulate`) and run the paper's
+//! experiments (`bench`).
 
+mod bench_cmd;
 mod bench_planner;
 mod load;
 mod plan_cmd;
+mod plot;
 mod simulate_cmd;
 mod validate_cmd;
 mod world_cmd;
@@ -43,6 +46,9 @@ enum Command {
     World(world_cmd::WorldArgs),
     /// Run a persistent task sequence in a world and print each task's cost.
     Simulate(simulate_cmd::SimulateArgs),
+    /// The paper's experiments: myopic vs selfish vs courteous planning on the same sequences
+    /// (Table II with --table2, the home with --world home), or the proactive helper.
+    Bench(bench_cmd::BenchArgs),
 }
 
 /// Search options shared by commands that plan.
@@ -92,6 +98,7 @@ fn main() -> ExitCode {
         Command::BenchPlanner(a) => bench_planner::run(a),
         Command::World(a) => world_cmd::run(a),
         Command::Simulate(a) => simulate_cmd::run(a),
+        Command::Bench(a) => bench_cmd::run(a),
     };
     match result {
         Ok((out, code)) => {

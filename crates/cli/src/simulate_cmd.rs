@@ -1,7 +1,9 @@
 //! `courtesy simulate`: run one persistent task sequence and print what each task cost.
 
 use crate::load::Failure;
-use courtesy_core::{simulate, Myopic, World, WorldKind};
+use courtesy_core::{
+    simulate, Anticipatory, Myopic, Objective, OracleEstimator, Policy, SamplingOptions, World, WorldKind,
+};
 use std::fmt::Write;
 
 /// Arguments of `simulate`.
@@ -19,9 +21,16 @@ pub struct SimulateArgs {
     /// Seed of the world and of the sequence.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// The policy (only `myopic` for now).
+    /// The policy: `myopic`, `selfish` or `courteous`.
     #[arg(long, default_value = "myopic")]
     pub policy: String,
+    /// Anticipatory cost estimator of the selfish and courteous policies: `oracle`.
+    #[arg(long, default_value = "oracle")]
+    pub estimator: String,
+    /// With an anticipatory policy, print after each step the candidate plans it weighed: the
+    /// goal augmentation, plan cost, each robot's anticipatory cost, the total, the choice.
+    #[arg(long)]
+    pub explain: bool,
     /// Run this many sequences, in worlds and with sequences seeded `seed`, `seed + 1`, ...,
     /// and print a summary (mean cost, planner time per task, wall time) instead of the steps.
     #[arg(long, default_value_t = 1)]
@@ -41,17 +50,13 @@ pub fn run(args: &SimulateArgs) -> Result<(String, i32), Failure> {
         args.world.parse().map_err(|e: courtesy_core::CoreError| Failure::input(e.to_string()))?;
     let world = World::generate(kind, args.seed);
     let robots = if args.robots.is_empty() { world.robot_ids() } else { args.robots.clone() };
-    for r in &robots {
-        world.robot(r).map_err(|e| Failure::input(e.to_string()))?;
-    }
-    let mut policy = match args.policy.as_str() {
-        "myopic" => Myopic,
-        other => return Err(Failure::input(format!("unknown policy `{other}`: expected `myopic`"))),
-    };
+    crate::bench_cmd::check_robots(&world, &robots)?;
+    make_policy(args, &world)?;
     if args.sequences > 1 {
-        return summary(args, kind, &robots, &mut policy);
+        return summary(args, kind, &robots);
     }
-    let result = simulate(&world, &robots, args.tasks_per_robot, &mut policy, args.seed)
+    let mut policy = make_policy(args, &world)?;
+    let result = simulate(&world, &robots, args.tasks_per_robot, policy.as_mut(), args.seed)
         .map_err(|e| Failure::input(e.to_string()))?;
     if args.json {
         return Ok((serde_json::to_string_pretty(&result).expect("json") + "\n", 0));
@@ -77,22 +82,55 @@ pub fn run(args: &SimulateArgs) -> Result<(String, i32), Failure> {
             "{:>4}  {:<8} {:<24} {:>9.1} {:>5} {:>7.1}  {plan}",
             s.step, s.robot, s.task, s.cost, s.help_calls, s.planner_ms
         );
+        if args.explain && !s.candidates.is_empty() {
+            for c in &s.candidates {
+                let future: Vec<String> = c.anticipatory.iter().map(|(r, v)| format!("{r} {v:.1}")).collect();
+                let goal = if c.augmentation.is_empty() {
+                    "(base plan)".to_string()
+                } else {
+                    c.augmentation.join(" ")
+                };
+                let _ = writeln!(
+                    out,
+                    "        {} {goal:<32} cost {:>6.1} + V_ap [{}] = {:.1}",
+                    if c.chosen { "*" } else { " " },
+                    c.cost,
+                    future.join(", "),
+                    c.total
+                );
+            }
+        }
     }
     let _ = writeln!(out, "total cost {:.1} s, {} help calls", result.total_cost, result.help_calls);
     Ok((out, 0))
 }
 
-fn summary(
-    args: &SimulateArgs,
-    kind: WorldKind,
-    robots: &[String],
-    policy: &mut dyn courtesy_core::Policy,
-) -> Result<(String, i32), Failure> {
+/// The policy `--policy` names, for `world`.
+fn make_policy(args: &SimulateArgs, world: &World) -> Result<Box<dyn Policy>, Failure> {
+    if args.estimator != "oracle" {
+        return Err(Failure::input(format!("unknown estimator `{}`: expected `oracle`", args.estimator)));
+    }
+    let objective = match args.policy.as_str() {
+        "myopic" => return Ok(Box::new(Myopic)),
+        "selfish" => Objective::Selfish,
+        "courteous" => Objective::Courteous,
+        other => {
+            return Err(Failure::input(format!(
+                "unknown policy `{other}`: expected `myopic`, `selfish` or `courteous`"
+            )))
+        }
+    };
+    let oracle = OracleEstimator::new(world).map_err(|e| Failure::input(e.to_string()))?;
+    Ok(Box::new(Anticipatory::new(objective, Box::new(oracle), SamplingOptions::default())))
+}
+
+fn summary(args: &SimulateArgs, kind: WorldKind, robots: &[String]) -> Result<(String, i32), Failure> {
     let clock = std::time::Instant::now();
     let mut results = Vec::new();
     for seed in args.seed..args.seed + args.sequences {
         let world = World::generate(kind, seed);
-        let r = simulate(&world, robots, args.tasks_per_robot, policy, seed)
+        let mut policy = make_policy(args, &world)?;
+        let r = simulate(&world, robots, args.tasks_per_robot, policy.as_mut(), seed)
             .map_err(|e| Failure::input(e.to_string()))?;
         eprint!("\rsequence {}/{}", results.len() + 1, args.sequences);
         results.push(r);
@@ -110,7 +148,7 @@ fn summary(
     let failed = results.iter().flat_map(|r| &r.steps).filter(|s| s.failed).count();
     if args.json {
         let v = serde_json::json!({
-            "world": kind.name(), "robots": robots, "policy": policy.name(), "sequences": results.len(),
+            "world": kind.name(), "robots": robots, "policy": args.policy, "sequences": results.len(),
             "tasks_per_robot": args.tasks_per_robot, "mean_total_cost": mean_cost, "mean_help_calls": help,
             "failed_tasks": failed, "mean_planner_ms_per_task": planner_ms / tasks as f64,
             "median_planner_ms_per_task": median, "wall_s": wall, "results": results,
@@ -125,7 +163,7 @@ fn summary(
         tasks / results.len(),
         kind.name(),
         robots.join(","),
-        policy.name()
+        args.policy
     );
     let _ =
         writeln!(out, "mean total cost {mean_cost:.1} s, mean help calls {help:.2}, failed tasks {failed}");

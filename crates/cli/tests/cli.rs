@@ -244,3 +244,122 @@ fn bench_planner_reports_and_writes_json() {
     assert_eq!(code, 1);
     assert!(stderr.contains("/nonexistent/instances.csv"), "{stderr}");
 }
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("courtesy-cli-{name}-{}", std::process::id()));
+    std::fs::remove_dir_all(&dir).ok();
+    dir
+}
+
+#[test]
+fn bench_writes_the_documented_json_csv_and_plot_and_resumes() {
+    let out = temp_dir("bench");
+    let json = out.join("summary.json");
+    let args = [
+        "bench",
+        "--world",
+        "restaurant",
+        "--robots",
+        "cook,cleaner",
+        "--sequences",
+        "2",
+        "--tasks-per-robot",
+        "2",
+        "--seed",
+        "5",
+        "--threads",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+        json.to_str().unwrap(),
+    ];
+    let (code, stdout, stderr) = run(&args);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    assert!(
+        stdout.contains("cook+cleaner (4 tasks per sequence)") && stdout.contains("paper: 838"),
+        "{stdout}"
+    );
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(v["world"], "restaurant");
+    assert_eq!(v["seed"], 5);
+    let config = &v["configs"][0];
+    assert_eq!(config["robots"], serde_json::json!(["cook", "cleaner"]));
+    assert_eq!(config["sequences"], 2);
+    for policy in ["myopic", "selfish", "courteous"] {
+        let p = &config["policies"][policy];
+        for field in ["mean_total_cost", "ci95", "mean_help_calls"] {
+            assert!(p[field].is_number(), "{policy}.{field} missing: {p}");
+        }
+    }
+    let csv = std::fs::read_to_string(out.join("restaurant.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 4, "{csv}");
+    let svg = std::fs::read_to_string(out.join("restaurant-cook+cleaner.svg")).unwrap();
+    assert_eq!(svg.matches("<polyline").count(), 3);
+    // Run again: every sequence is already on disk, nothing is planned, the figures are the same.
+    let (code, again, stderr) = run(&args);
+    assert_eq!(code, 0, "{again}{stderr}");
+    assert!(stderr.contains("resuming: 2/2 sequences already done"), "{stderr}");
+    let first: Vec<&str> = stdout.lines().filter(|l| l.contains('±')).collect();
+    let second: Vec<&str> = again.lines().filter(|l| l.contains('±')).collect();
+    assert_eq!(first, second);
+    // A shorter run reports on fewer sequences but keeps every finished one on disk.
+    let mut shorter = args.to_vec();
+    shorter[6] = "1";
+    let (code, _, stderr) = run(&shorter);
+    assert_eq!(code, 0, "{stderr}");
+    let lines = std::fs::read_to_string(out.join("restaurant-cook+cleaner.jsonl")).unwrap();
+    assert_eq!(lines.lines().count(), 3, "header and two sequences expected:\n{lines}");
+    std::fs::remove_dir_all(out).ok();
+}
+
+#[test]
+fn bench_refuses_bad_settings_with_clear_errors() {
+    let out = temp_dir("bench-bad");
+    let o = out.to_str().unwrap();
+    let (code, _, stderr) = run(&["bench", "--robots", "cook,butler", "--sequences", "1", "--out", o]);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("unknown robot `butler`"), "{stderr}");
+    let (code, _, stderr) = run(&["bench", "--robots", "cook,cook", "--sequences", "1", "--out", o]);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("robot `cook` is named twice"), "{stderr}");
+    let (code, _, stderr) = run(&["bench", "--estimator", "learned", "--sequences", "1", "--out", o]);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("--estimator learned") && stderr.contains("expected `oracle`"), "{stderr}");
+    let (code, _, stderr) = run(&["bench", "--world", "home", "--table2", "--out", o]);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("--world restaurant"), "{stderr}");
+    // Results of other settings in --out are not mixed in silently.
+    let args = ["bench", "--robots", "cook", "--sequences", "1", "--tasks-per-robot", "1", "--out", o];
+    assert_eq!(run(&args).0, 0);
+    let (code, _, stderr) =
+        run(&["bench", "--robots", "cook", "--sequences", "1", "--tasks-per-robot", "2", "--out", o]);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("holds results for other settings") && stderr.contains("--fresh"), "{stderr}");
+    std::fs::remove_dir_all(out).ok();
+}
+
+#[test]
+fn simulate_courteous_explains_its_choices() {
+    let (code, stdout, stderr) = run(&[
+        "simulate",
+        "--world",
+        "restaurant",
+        "--robots",
+        "cook,server",
+        "--tasks-per-robot",
+        "1",
+        "--seed",
+        "1",
+        "--policy",
+        "courteous",
+        "--explain",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("policy courteous"), "{stdout}");
+    assert!(stdout.contains("(base plan)") && stdout.contains("+ V_ap [cook "), "{stdout}");
+    assert_eq!(stdout.lines().filter(|l| l.trim_start().starts_with("* ")).count(), 1, "{stdout}");
+    let (code, _, stderr) = run(&["simulate", "--world", "home", "--policy", "polite"]);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("unknown policy `polite`"), "{stderr}");
+}

@@ -7,27 +7,40 @@
 //!   PDDL text or grounded directly (once per world, shared by every search in it);
 //! - [`Responsibilities`]: each robot's tasks and their probabilities;
 //! - [`simulate`]: persistent sequences in which each task starts where the last one ended,
-//!   under a [`Policy`] (the myopic baseline here; anticipatory policies choose among
-//!   candidate plans).
+//!   under a [`Policy`]: [`Myopic`], or [`Anticipatory`] (selfish or courteous), which picks
+//!   among the candidate plans of [`focused_sampling`] by plan cost plus anticipatory cost;
+//! - [`Estimator`]: anticipatory cost `V_ap^r(s)`, exact with [`OracleEstimator`];
+//! - [`Proactive`]: a robot without tasks readying the world for the others between tasks.
 //!
 //! Pure Rust, no threads or files: it compiles to wasm32 unchanged. Randomness comes only from
 //! seeds passed in.
 
+pub mod anticipatory;
 pub mod error;
+pub mod estimate;
 pub mod fact;
 mod gen;
 pub mod home;
 pub mod layout;
 pub mod policy;
+pub mod proactive;
 pub mod restaurant;
+pub mod sampling;
 pub mod simulate;
 pub mod svg;
 pub mod task;
 pub mod world;
 
+pub use anticipatory::{Anticipatory, Objective, ScoredCandidate};
 pub use error::CoreError;
+pub use estimate::{Estimator, OracleEstimator, Shared};
 pub use fact::Fact;
 pub use policy::{Decision, Myopic, Policy, StepContext};
-pub use simulate::{draw_sequence, run_sequence, simulate, SequenceResult, StepRecord, FAILED_TASK_COST};
+pub use proactive::{Proactive, ProactiveOptions};
+pub use sampling::{focused_sampling, Candidate, SamplingOptions};
+pub use simulate::{
+    draw_sequence, run_sequence, run_sequence_with, simulate, Interlude, SequenceResult, StepRecord,
+    FAILED_TASK_COST,
+};
 pub use task::{Responsibilities, Task};
 pub use world::{Object, Robot, World, WorldKind};

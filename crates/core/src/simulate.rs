@@ -1,11 +1,13 @@
 //! Persistent task sequences: tasks arrive one at a time, each from a robot's responsibilities;
 //! the terminal state of one task is the start of the next.
 
+use crate::anticipatory::ScoredCandidate;
 use crate::error::CoreError;
 use crate::gen::rng;
-use crate::policy::{Policy, StepContext};
+use crate::policy::{Decision, Policy, StepContext};
 use crate::task::Task;
 use crate::world::World;
+use courtesy_planner::State;
 use rand::seq::SliceRandom;
 use rand::Rng;
 use serde::Serialize;
@@ -34,6 +36,9 @@ pub struct StepRecord {
     pub plan: Vec<String>,
     /// Time the policy took, in milliseconds.
     pub planner_ms: f64,
+    /// The candidate plans the policy weighed and how it scored them (anticipatory policies).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub candidates: Vec<ScoredCandidate>,
 }
 
 /// A whole sequence.
@@ -53,6 +58,10 @@ pub struct SequenceResult {
     pub help_calls: usize,
     /// The steps.
     pub steps: Vec<StepRecord>,
+    /// What a helper without tasks did between tasks (`step` = tasks done before it); not
+    /// counted in `total_cost`.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub interludes: Vec<StepRecord>,
 }
 
 /// Draws the sequence: `n` tasks per robot in random order, each from that robot's
@@ -91,9 +100,33 @@ pub fn run_sequence(
     policy: &mut dyn Policy,
     seed: u64,
 ) -> Result<SequenceResult, CoreError> {
+    run_sequence_with(world, robots_present, tasks, policy, seed, None)
+}
+
+/// Something a robot without tasks does between tasks: the proactive helper of Sec. VI.
+pub trait Interlude {
+    /// The robot that acts in the interlude.
+    fn robot(&self) -> &str;
+    /// Called after each task with the number of tasks done and the state; returns what the
+    /// robot does now (with its own robot acting), if anything.
+    fn after_task(&mut self, done: usize, state: &State) -> Result<Option<Decision>, CoreError>;
+}
+
+/// Runs the given tasks in order, letting `interlude` act between them.
+pub fn run_sequence_with(
+    world: &World,
+    robots_present: &[String],
+    tasks: &[Task],
+    policy: &mut dyn Policy,
+    seed: u64,
+    mut interlude: Option<&mut dyn Interlude>,
+) -> Result<SequenceResult, CoreError> {
     let grounded = world.grounded()?;
     let mut state = world.initial_state(robots_present)?;
+    let tasked: Vec<String> =
+        robots_present.iter().filter(|r| tasks.iter().any(|t| &t.robot == *r)).cloned().collect();
     let mut steps = Vec::with_capacity(tasks.len());
+    let mut interludes = Vec::new();
     for (i, task) in tasks.iter().enumerate() {
         let start = world.with_acting(&state, &task.robot)?;
         let goal = world.goal(task)?;
@@ -104,40 +137,44 @@ pub fn run_sequence(
             task,
             goal: &goal,
             present: robots_present,
+            tasked: &tasked,
             is_last: i + 1 == tasks.len(),
         };
         let clock = Instant::now();
-        let decision = policy.decide(&ctx);
+        let decision = policy.decide(&ctx)?;
         let planner_ms = clock.elapsed().as_secs_f64() * 1e3;
-        let record = match decision {
+        let label = task.to_string();
+        let step = match decision {
             Some(d) => {
-                let plan: Vec<String> =
-                    d.plan.names(grounded.task()).into_iter().map(str::to_string).collect();
-                let help_calls = plan.iter().filter(|s| s.starts_with("(help-")).count();
+                let mut r = record(&grounded, i + 1, &task.robot, label, &d, planner_ms);
+                r.candidates = policy.explanation().to_vec();
                 state = d.end;
-                StepRecord {
-                    step: i + 1,
-                    robot: task.robot.clone(),
-                    task: task.to_string(),
-                    cost: d.plan.cost as f64 / 10.0,
-                    help_calls,
-                    failed: false,
-                    plan,
-                    planner_ms,
-                }
+                r
             }
             None => StepRecord {
                 step: i + 1,
                 robot: task.robot.clone(),
-                task: task.to_string(),
+                task: label,
                 cost: FAILED_TASK_COST as f64 / 10.0,
                 help_calls: 0,
                 failed: true,
                 plan: Vec::new(),
                 planner_ms,
+                candidates: Vec::new(),
             },
         };
-        steps.push(record);
+        steps.push(step);
+        if let Some(helper) = interlude.as_deref_mut() {
+            if i + 1 < tasks.len() {
+                let start = world.with_acting(&state, helper.robot())?;
+                let clock = Instant::now();
+                if let Some(d) = helper.after_task(i + 1, &start)? {
+                    let ms = clock.elapsed().as_secs_f64() * 1e3;
+                    interludes.push(record(&grounded, i + 1, helper.robot(), "prepare".into(), &d, ms));
+                    state = d.end;
+                }
+            }
+        }
     }
     Ok(SequenceResult {
         world: world.kind.name().to_string(),
@@ -147,5 +184,29 @@ pub fn run_sequence(
         total_cost: steps.iter().map(|s| s.cost).sum(),
         help_calls: steps.iter().map(|s| s.help_calls).sum(),
         steps,
+        interludes,
     })
+}
+
+fn record(
+    grounded: &courtesy_planner::Grounded,
+    step: usize,
+    robot: &str,
+    task: String,
+    d: &Decision,
+    planner_ms: f64,
+) -> StepRecord {
+    let plan: Vec<String> = d.plan.names(grounded.task()).into_iter().map(str::to_string).collect();
+    let help_calls = plan.iter().filter(|s| s.starts_with("(help-")).count();
+    StepRecord {
+        step,
+        robot: robot.to_string(),
+        task,
+        cost: d.plan.cost as f64 / 10.0,
+        help_calls,
+        failed: false,
+        plan,
+        planner_ms,
+        candidates: Vec::new(),
+    }
 }

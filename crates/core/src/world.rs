@@ -173,6 +173,12 @@ impl World {
         })
     }
 
+    /// The position of robot `id` in [`World::robots`].
+    pub fn robot_index(&self, id: &str) -> Result<usize, CoreError> {
+        self.robot(id)?;
+        Ok(self.robots.iter().position(|r| r.id == id).expect("found above"))
+    }
+
     /// All robot ids.
     pub fn robot_ids(&self) -> Vec<String> {
         self.robots.iter().map(|r| r.id.clone()).collect()

@@ -44,6 +44,25 @@ impl Goal {
     pub fn holds(&self, s: &State) -> bool {
         self.alternatives.iter().any(|c| c.holds(s))
     }
+
+    /// This goal with every alternative also asking `extra`: the proxy goals of focused
+    /// sampling. Alternatives that `extra` contradicts are dropped, so the result may be
+    /// unsatisfiable (no alternatives).
+    pub fn and(&self, extra: &Conjunction) -> Goal {
+        let alternatives = self
+            .alternatives
+            .iter()
+            .filter_map(|c| {
+                let mut pos = c.pos.clone();
+                let mut neg = c.neg.clone();
+                pos.extend(extra.pos.iter().filter(|f| !pos.contains(f)).copied().collect::<Vec<_>>());
+                neg.extend(extra.neg.iter().filter(|f| !neg.contains(f)).copied().collect::<Vec<_>>());
+                let contradicts = pos.iter().any(|f| neg.contains(f));
+                (!contradicts).then_some(Conjunction { pos, neg })
+            })
+            .collect();
+        Goal { alternatives }
+    }
 }
 
 /// An effect that fires only when its condition holds in the state the operator is applied in.
@@ -131,5 +150,29 @@ impl Task {
     /// The facts true in `s`, by name.
     pub fn describe(&self, s: &State) -> Vec<&str> {
         s.facts().map(|f| self.facts[f as usize].as_str()).collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn and_adds_literals_and_drops_contradicted_alternatives() {
+        let goal = Goal {
+            alternatives: vec![
+                Conjunction { pos: vec![0], neg: vec![] },
+                Conjunction { pos: vec![1], neg: vec![] },
+            ],
+        };
+        let proxy = goal.and(&Conjunction { pos: vec![2], neg: vec![1] });
+        assert_eq!(proxy.alternatives, vec![Conjunction { pos: vec![0, 2], neg: vec![1] }]);
+        let mut s = State::empty(3);
+        s.insert(0);
+        assert!(!proxy.holds(&s));
+        s.insert(2);
+        assert!(proxy.holds(&s));
+        s.insert(1);
+        assert!(!proxy.holds(&s));
     }
 }

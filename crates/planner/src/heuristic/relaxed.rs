@@ -221,9 +221,10 @@ pub struct RelaxedExploration<'t> {
     queue: Queue,
     /// Each goal alternative as relaxed facts.
     pub(crate) goal_facts: Vec<Vec<FactId>>,
-    /// Facts of the goal when it is a single conjunction (for stopping early).
-    is_goal: Vec<bool>,
-    single_goal_size: usize,
+    /// For each relaxed fact, the goal alternatives it belongs to (each pair once).
+    alternatives_of: Vec<Vec<u32>>,
+    /// Per alternative, how many of its facts have yet to be settled in this exploration.
+    unsettled: Vec<u32>,
 }
 
 impl<'t> RelaxedExploration<'t> {
@@ -231,13 +232,14 @@ impl<'t> RelaxedExploration<'t> {
     pub fn new(relaxed: &'t RelaxedTask, goal: &'t Goal, combine: Combine) -> Self {
         let size = 2 * relaxed.num_facts;
         let goal_facts: Vec<Vec<FactId>> = goal.alternatives.iter().map(|a| relaxed.literals(a)).collect();
-        let mut is_goal = vec![false; size];
-        let mut single_goal_size = usize::MAX;
-        if let [only] = goal_facts.as_slice() {
-            for &f in only {
-                is_goal[f as usize] = true;
+        let mut alternatives_of: Vec<Vec<u32>> = vec![Vec::new(); size];
+        for (i, alt) in goal_facts.iter().enumerate() {
+            for &f in alt {
+                let of = &mut alternatives_of[f as usize];
+                if of.last() != Some(&(i as u32)) {
+                    of.push(i as u32);
+                }
             }
-            single_goal_size = is_goal.iter().filter(|&&g| g).count();
         }
         RelaxedExploration {
             relaxed,
@@ -252,9 +254,9 @@ impl<'t> RelaxedExploration<'t> {
             } else {
                 Queue::Heap(BinaryHeap::new())
             },
+            unsettled: vec![0; goal_facts.len()],
             goal_facts,
-            is_goal,
-            single_goal_size,
+            alternatives_of,
         }
     }
 
@@ -268,8 +270,10 @@ impl<'t> RelaxedExploration<'t> {
         }
     }
 
-    /// Computes every fact's relaxed cost from `state` (stopping early when the goal is a single
-    /// conjunction and all of it is settled).
+    /// Computes the relaxed cost of every fact from `state` that can matter for the goal: the
+    /// exploration stops once every goal alternative is settled, or once the costs being settled
+    /// exceed the value of the best settled alternative (no other can then beat or tie it, and
+    /// every fact its relaxed plan needs is settled). With no goal alternatives it explores all.
     pub fn explore(&mut self, state: &State) {
         let r = self.relaxed;
         self.fact_cost.fill(INFINITE);
@@ -286,16 +290,29 @@ impl<'t> RelaxedExploration<'t> {
         for &u in &r.no_pre {
             self.relax(u, r.cost[u as usize]);
         }
-        let mut goals_left = self.single_goal_size;
+        for (left, alt) in self.unsettled.iter_mut().zip(&self.goal_facts) {
+            *left = alt.len() as u32;
+        }
+        let stops = !self.goal_facts.is_empty();
+        let mut open_alternatives = self.goal_facts.iter().filter(|alt| !alt.is_empty()).count();
+        let mut best_settled = if open_alternatives < self.goal_facts.len() { 0 } else { INFINITE };
         while let Some((c, f)) = self.queue.pop() {
             if c > self.fact_cost[f as usize] {
                 continue;
             }
-            if self.is_goal[f as usize] {
-                goals_left -= 1;
-                if goals_left == 0 {
-                    break;
+            if stops && c > best_settled {
+                break;
+            }
+            for &a in &self.alternatives_of[f as usize] {
+                let left = &mut self.unsettled[a as usize];
+                *left -= 1;
+                if *left == 0 {
+                    open_alternatives -= 1;
+                    best_settled = best_settled.min(self.alternative_value(a as usize));
                 }
+            }
+            if stops && open_alternatives == 0 {
+                break;
             }
             for &u in r.watchers(f) {
                 let ui = u as usize;
@@ -311,27 +328,35 @@ impl<'t> RelaxedExploration<'t> {
         }
     }
 
-    /// Whether fact `f` was reached by the last [`explore`](Self::explore).
+    /// Whether fact `f` was reached by the last [`explore`](Self::explore) (after an early stop,
+    /// facts reached at costs above the best goal alternative's count as reached too).
     pub fn reached(&self, f: FactId) -> bool {
         self.fact_cost[f as usize] != INFINITE
     }
 
+    /// The value of goal alternative `i` from the current fact costs (`INFINITE` if a fact of
+    /// it is unreached).
+    fn alternative_value(&self, i: usize) -> Cost {
+        let mut v: Cost = 0;
+        for &f in &self.goal_facts[i] {
+            let c = self.fact_cost[f as usize];
+            if c == INFINITE {
+                return INFINITE;
+            }
+            v = match self.combine {
+                Combine::Add => v.saturating_add(c),
+                Combine::Max => v.max(c),
+            };
+        }
+        v
+    }
+
     /// The value of each goal alternative after [`explore`](Self::explore); the best one's index.
+    /// Alternatives left unsettled by an early stop have tentative costs above the best.
     pub fn best_alternative(&self) -> Option<(usize, Cost)> {
         let mut best: Option<(usize, Cost)> = None;
-        for (i, alt) in self.goal_facts.iter().enumerate() {
-            let mut v: Cost = 0;
-            for &f in alt {
-                let c = self.fact_cost[f as usize];
-                if c == INFINITE {
-                    v = INFINITE;
-                    break;
-                }
-                v = match self.combine {
-                    Combine::Add => v.saturating_add(c),
-                    Combine::Max => v.max(c),
-                };
-            }
+        for i in 0..self.goal_facts.len() {
+            let v = self.alternative_value(i);
             if v != INFINITE && best.is_none_or(|(_, b)| v < b) {
                 best = Some((i, v));
             }

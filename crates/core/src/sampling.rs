@@ -1,0 +1,254 @@
+//! Focused sampling (Sec. V-A): candidate plans for one task that differ where it matters for
+//! the future — where the objects the plan touches end up, and in what state.
+//!
+//! From the base (myopic) plan we collect the objects it moves or changes; for each we propose
+//! other placements (nearest fixtures first) and, where the world has such states, the cleaned
+//! or refilled variant; each proposal augments the task's goal ("and the pan on the counter"),
+//! and the proxy task is solved on the same grounded task. Plans that miss the original goal or
+//! call for more help than the base plan are rejected; candidates are deduplicated by terminal
+//! state.
+
+use crate::policy::{plan_with, proxy_search_portfolio};
+use crate::world::{World, WorldKind};
+use courtesy_planner::{Conjunction, FactId, Goal, Grounded, Plan, State};
+use serde::Serialize;
+use std::collections::HashSet;
+use web_time::{Duration, Instant};
+
+/// How broad the sampling is.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SamplingOptions {
+    /// Most proxies proposed per step (those the base plan already satisfies, or that
+    /// contradict the goal, are proposed but not solved).
+    pub max_proxies: usize,
+    /// Placements proposed per object: the fixtures nearest to where the base plan leaves it.
+    pub placements_per_object: usize,
+    /// Wall-clock budget for solving proxies; proxies not reached are skipped. None by default:
+    /// a clock makes the candidates depend on the machine's speed, and every proxy search is
+    /// already bounded by expansions ([`proxy_search_portfolio`]), so the step is bounded too.
+    pub time_budget: Option<Duration>,
+}
+
+impl Default for SamplingOptions {
+    fn default() -> Self {
+        SamplingOptions { max_proxies: 12, placements_per_object: 4, time_budget: None }
+    }
+}
+
+/// One candidate plan for the task.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Candidate {
+    /// The literals added to the goal, as PDDL (empty for the base plan).
+    pub augmentation: Vec<String>,
+    /// The plan.
+    pub plan: Plan,
+    /// Its terminal state.
+    pub end: State,
+    /// How many `help-*` actions it calls.
+    pub help_calls: usize,
+}
+
+/// A goal augmentation: literals with their names, for people.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Proxy {
+    pub(crate) names: Vec<String>,
+    pub(crate) literals: Conjunction,
+}
+
+/// The candidates for reaching `goal` from `start`: the base plan first, then the solved,
+/// accepted, distinct proxies in the order they were proposed.
+pub fn focused_sampling(
+    world: &World,
+    grounded: &Grounded,
+    start: &State,
+    goal: &Goal,
+    base: &Plan,
+    options: &SamplingOptions,
+) -> Vec<Candidate> {
+    let task = grounded.task();
+    let base_end = base.end_state(task, start);
+    let base_help = help_calls(grounded, base);
+    let mut seen: HashSet<State> = HashSet::from([base_end.clone()]);
+    let mut out = vec![Candidate {
+        augmentation: Vec::new(),
+        plan: base.clone(),
+        end: base_end.clone(),
+        help_calls: base_help,
+    }];
+    let clock = Instant::now();
+    let portfolio = proxy_search_portfolio();
+    for proxy in proxies(world, grounded, start, base, &base_end, options.placements_per_object)
+        .into_iter()
+        .take(options.max_proxies)
+    {
+        if options.time_budget.is_some_and(|b| clock.elapsed() > b) {
+            break;
+        }
+        let proxy_goal = goal.and(&proxy.literals);
+        if proxy_goal.alternatives.is_empty() || proxy_goal.holds(&base_end) {
+            continue;
+        }
+        let Some(plan) = plan_with(grounded, start, &proxy_goal, &portfolio) else { continue };
+        let end = plan.end_state(task, start);
+        let help = help_calls(grounded, &plan);
+        if !goal.holds(&end) || help > base_help || !seen.insert(end.clone()) {
+            continue;
+        }
+        out.push(Candidate { augmentation: proxy.names, plan, end, help_calls: help });
+    }
+    out
+}
+
+/// How many `help-*` actions `plan` calls.
+pub fn help_calls(grounded: &Grounded, plan: &Plan) -> usize {
+    plan.names(grounded.task()).iter().filter(|n| n.starts_with("(help-")).count()
+}
+
+/// The objects the plan touches (named in its actions, or whose facts it changes), in the
+/// world's object order.
+fn touched_objects<'w>(
+    world: &'w World,
+    grounded: &Grounded,
+    start: &State,
+    base: &Plan,
+    end: &State,
+) -> Vec<&'w str> {
+    let task = grounded.task();
+    let mut names: HashSet<&str> = HashSet::new();
+    for step in base.names(task) {
+        names.extend(step.trim_matches(|c| c == '(' || c == ')').split(' ').skip(1));
+    }
+    let changed: Vec<&str> = task.describe(&symmetric_difference(start, end));
+    for fact in changed {
+        names.extend(fact.trim_matches(|c| c == '(' || c == ')').split(' ').skip(1));
+    }
+    world.objects.iter().map(|o| o.name.as_str()).filter(|o| names.contains(o)).collect()
+}
+
+fn symmetric_difference(a: &State, b: &State) -> State {
+    let words: Vec<u64> = a.words().iter().zip(b.words()).map(|(x, y)| x ^ y).collect();
+    State::from_words(&words)
+}
+
+/// The proxies, interleaved across objects so that a small budget still covers each of them:
+/// first each object's state variant, then its placements nearest first.
+fn proxies(
+    world: &World,
+    grounded: &Grounded,
+    start: &State,
+    base: &Plan,
+    end: &State,
+    placements_per_object: usize,
+) -> Vec<Proxy> {
+    let per_object = touched_objects(world, grounded, start, base, end)
+        .into_iter()
+        .map(|object| object_proposals(world, grounded, object, end, placements_per_object))
+        .collect();
+    interleave(per_object)
+}
+
+/// What could be different about `object` in `state`: its cleaned or refilled variant, then
+/// up to `placements` other fixtures, nearest to where it is first.
+pub(crate) fn object_proposals(
+    world: &World,
+    grounded: &Grounded,
+    object: &str,
+    state: &State,
+    placements: usize,
+) -> Vec<Proxy> {
+    let fact = |text: String| grounded.fact(&text).map(|id| (text, id));
+    let mut mine = Vec::new();
+    for predicate in state_flags(world.kind) {
+        if let Some((name, id)) = fact(format!("({predicate} {object})")) {
+            if state.has(id) {
+                mine.push(literal(format!("(not {name})"), id, false));
+            }
+        }
+    }
+    let here = world
+        .layout
+        .fixtures
+        .iter()
+        .position(|f| fact(format!("(at {object} {})", f.name)).is_some_and(|(_, id)| state.has(id)));
+    if let Some(here) = here {
+        let mut others: Vec<usize> = (0..world.layout.fixtures.len()).filter(|&j| j != here).collect();
+        others.sort_by_key(|&j| (world.travel[here][j], j));
+        let moves = others
+            .into_iter()
+            .filter_map(|j| fact(format!("(at {object} {})", world.layout.fixtures[j].name)))
+            .take(placements)
+            .map(|(name, id)| literal(name, id, true));
+        mine.extend(moves);
+    }
+    mine
+}
+
+fn literal(name: String, id: FactId, positive: bool) -> Proxy {
+    let literals = if positive {
+        Conjunction { pos: vec![id], neg: Vec::new() }
+    } else {
+        Conjunction { pos: Vec::new(), neg: vec![id] }
+    };
+    Proxy { names: vec![name], literals }
+}
+
+fn interleave(lists: Vec<Vec<Proxy>>) -> Vec<Proxy> {
+    let mut iters: Vec<_> = lists.into_iter().map(Vec::into_iter).collect();
+    let mut out = Vec::new();
+    loop {
+        let before = out.len();
+        for it in &mut iters {
+            out.extend(it.next());
+        }
+        if out.len() == before {
+            return out;
+        }
+    }
+}
+
+/// Object states a robot may choose to leave differently: the restaurant's dirty dishes and
+/// empty boxes (cleaned or refilled); the home has none.
+fn state_flags(kind: WorldKind) -> &'static [&'static str] {
+    match kind {
+        WorldKind::Restaurant => &["dirty", "empty"],
+        WorldKind::Home => &[],
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::policy::plan_task;
+
+    #[test]
+    fn candidates_reach_the_goal_differ_and_start_with_the_base_plan() {
+        let world = World::generate(WorldKind::Restaurant, 0);
+        let g = world.grounded().unwrap();
+        let present = ["cook".to_string(), "server".to_string()];
+        let start = world.with_acting(&world.initial_state(&present).unwrap(), "cook").unwrap();
+        let goal = world.goal(&world.task("cook", "make-oats", &[]).unwrap()).unwrap();
+        let base = plan_task(&g, &start, &goal).unwrap();
+        let options = SamplingOptions { max_proxies: 6, ..SamplingOptions::default() };
+        let candidates = focused_sampling(&world, &g, &start, &goal, &base, &options);
+        assert!(candidates.len() > 1 && candidates.len() <= 7, "{} candidates", candidates.len());
+        assert_eq!(candidates[0].plan, base);
+        assert!(candidates[0].augmentation.is_empty());
+        let ends: HashSet<&State> = candidates.iter().map(|c| &c.end).collect();
+        assert_eq!(ends.len(), candidates.len(), "terminal states repeat");
+        for c in &candidates {
+            assert!(goal.holds(&c.end), "{:?} misses the task's goal", c.augmentation);
+            assert!(c.help_calls <= candidates[0].help_calls);
+            assert_eq!(c.end, c.plan.end_state(g.task(), &start));
+        }
+        // The cooked pan is one of the objects proposed elsewhere than the stove.
+        assert!(candidates.iter().any(|c| c.augmentation.iter().any(|a| a.starts_with("(at pan"))));
+    }
+
+    #[test]
+    fn interleaving_takes_one_from_each_list_in_turn() {
+        let p = |n: &str| Proxy { names: vec![n.to_string()], literals: Conjunction::default() };
+        let out = interleave(vec![vec![p("a1"), p("a2"), p("a3")], vec![p("b1")], vec![p("c1"), p("c2")]]);
+        let names: Vec<&str> = out.iter().map(|x| x.names[0].as_str()).collect();
+        assert_eq!(names, ["a1", "b1", "c1", "a2", "c2", "a3"]);
+    }
+}
