@@ -53,6 +53,10 @@ pub struct BenchArgs {
     /// Most proxy tasks per step in focused sampling.
     #[arg(long, default_value_t = SamplingOptions::default().max_proxies)]
     pub max_proxies: usize,
+    /// Placements focused sampling proposes per object: the fixtures nearest to where the base
+    /// plan leaves it.
+    #[arg(long, default_value_t = SamplingOptions::default().placements_per_object)]
+    pub placements_per_object: usize,
     /// Annealing iterations of the proactive helper per interlude.
     #[arg(long, default_value_t = ProactiveOptions::default().iterations)]
     pub anneal_iterations: usize,
@@ -150,7 +154,14 @@ struct Header {
     seed: u64,
     estimator: String,
     max_proxies: usize,
+    /// Absent from results files written before the option existed, which used 4.
+    #[serde(default = "default_placements")]
+    placements_per_object: usize,
     anneal_iterations: usize,
+}
+
+fn default_placements() -> usize {
+    4
 }
 
 /// Runs `bench`.
@@ -181,6 +192,7 @@ pub fn run(args: &BenchArgs) -> Result<(String, i32), Failure> {
         WorldKind::Restaurant => 200,
         WorldKind::Home => 100,
     });
+    seed_end(args.seed, sequences)?;
     std::fs::create_dir_all(&args.out)
         .map_err(|e| Failure::input(format!("cannot create `{}`: {e}", args.out.display())))?;
     let pool = rayon::ThreadPoolBuilder::new()
@@ -261,6 +273,7 @@ fn header(args: &BenchArgs, kind: WorldKind, config: &Config) -> Header {
         seed: args.seed,
         estimator: args.estimator.clone(),
         max_proxies: args.max_proxies,
+        placements_per_object: args.placements_per_object,
         anneal_iterations: if config.runs.contains(&Run::CourteousProactive) {
             args.anneal_iterations
         } else {
@@ -372,7 +385,11 @@ fn run_one(args: &BenchArgs, kind: WorldKind, config: &Config, seed: u64) -> Res
     let core = |e: courtesy_core::CoreError| Failure::input(format!("sequence {seed}: {e}"));
     let world = World::generate(kind, seed);
     let tasks = draw_sequence(&world, &config.tasked, args.tasks_per_robot, seed).map_err(core)?;
-    let sampling = SamplingOptions { max_proxies: args.max_proxies, ..SamplingOptions::default() };
+    let sampling = SamplingOptions {
+        max_proxies: args.max_proxies,
+        placements_per_object: args.placements_per_object,
+        ..SamplingOptions::default()
+    };
     // One oracle per sequence, shared by every policy: its cache is exact, so sharing only saves time.
     let shared = Shared::new(OracleEstimator::new(&world).map_err(core)?);
     let oracle = || -> Result<Box<dyn Estimator>, Failure> { Ok(Box::new(shared.clone())) };
@@ -695,7 +712,7 @@ fn table(report: &Report, args: &BenchArgs) -> String {
         report.world,
         report.estimator,
         report.seed,
-        report.seed + n as u64
+        report.seed.saturating_add(n as u64)
     );
     for c in &report.configs {
         let paper = paper_row(&report.world, &c.tasked, args.proactive);
@@ -719,14 +736,17 @@ fn table(report: &Report, args: &BenchArgs) -> String {
             );
         }
         for (k, v) in &c.improvement_pct {
-            let paper_pct = paper.as_ref().and_then(|row| {
-                let key = if k.ends_with("_vs_myopic") || args.proactive {
-                    "improvement_vs_myopic_pct"
-                } else {
-                    "improvement_vs_selfish_pct"
-                };
-                row.get(key).filter(|v| !v.is_empty()).cloned()
-            });
+            // The paper's proactive figure (976 -> 670) is against courteous Cook + Server alone.
+            let key = match (args.proactive, k.as_str()) {
+                (true, "courteous_proactive_vs_courteous") => Some("improvement_vs_myopic_pct"),
+                (true, _) => None,
+                (false, k) if k.ends_with("_vs_myopic") => Some("improvement_vs_myopic_pct"),
+                (false, _) => Some("improvement_vs_selfish_pct"),
+            };
+            let paper_pct = paper
+                .as_ref()
+                .zip(key)
+                .and_then(|(row, key)| row.get(key).filter(|v| !v.is_empty()).cloned());
             let _ = writeln!(
                 out,
                 "  {k:<36} {v:>6.2}%{}",

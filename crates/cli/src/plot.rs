@@ -38,10 +38,11 @@ pub fn line_chart(title: &str, y_label: &str, series: &[Series<'_>]) -> String {
         let v = y_top * k as f64 / 4.0;
         let _ = writeln!(
             out,
-            r##"<line x1="{left}" x2="{}" y1="{y:.1}" y2="{y:.1}" stroke="#ddd"/><text x="{}" y="{:.1}" text-anchor="end">{v:.0}</text>"##,
+            r##"<line x1="{left}" x2="{}" y1="{y:.1}" y2="{y:.1}" stroke="#ddd"/><text x="{}" y="{:.1}" text-anchor="end">{}</text>"##,
             w - right,
             left - 6.0,
             y(v) + 4.0,
+            tick(v),
             y = y(v)
         );
     }
@@ -92,6 +93,15 @@ pub fn line_chart(title: &str, y_label: &str, series: &[Series<'_>]) -> String {
     out
 }
 
+/// An axis label: whole numbers as such, others with one decimal (12.5, not 12).
+fn tick(v: f64) -> String {
+    if v.fract() == 0.0 {
+        format!("{v:.0}")
+    } else {
+        format!("{v:.1}")
+    }
+}
+
 /// The smallest of 1, 2, 2.5, 5 x 10^k at or above `v`.
 fn nice_ceiling(v: f64) -> f64 {
     let p = 10f64.powf(v.log10().floor());
@@ -121,5 +131,6 @@ mod tests {
         assert_eq!(nice_ceiling(30.0), 50.0);
         assert_eq!(nice_ceiling(20.0), 20.0);
         assert_eq!(nice_ceiling(0.7), 1.0);
+        assert_eq!((tick(12.5), tick(25.0)), ("12.5".to_string(), "25".to_string()));
     }
 }
