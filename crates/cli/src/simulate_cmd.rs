@@ -51,11 +51,11 @@ pub fn run(args: &SimulateArgs) -> Result<(String, i32), Failure> {
     let world = World::generate(kind, args.seed);
     let robots = if args.robots.is_empty() { world.robot_ids() } else { args.robots.clone() };
     crate::bench_cmd::check_robots(&world, &robots)?;
-    make_policy(args, &world)?;
+    let objective = objective(args)?;
     if args.sequences > 1 {
-        return summary(args, kind, &robots);
+        return summary(args, kind, &robots, objective);
     }
-    let mut policy = make_policy(args, &world)?;
+    let mut policy = policy_for(objective, &world)?;
     let result = simulate(&world, &robots, args.tasks_per_robot, policy.as_mut(), args.seed)
         .map_err(|e| Failure::input(e.to_string()))?;
     if args.json {
@@ -105,31 +105,39 @@ pub fn run(args: &SimulateArgs) -> Result<(String, i32), Failure> {
     Ok((out, 0))
 }
 
-/// The policy `--policy` names, for `world`.
-fn make_policy(args: &SimulateArgs, world: &World) -> Result<Box<dyn Policy>, Failure> {
+/// The anticipatory objective `--policy` names (`None`: myopic), after checking `--estimator`.
+fn objective(args: &SimulateArgs) -> Result<Option<Objective>, Failure> {
     if args.estimator != "oracle" {
         return Err(Failure::input(format!("unknown estimator `{}`: expected `oracle`", args.estimator)));
     }
-    let objective = match args.policy.as_str() {
-        "myopic" => return Ok(Box::new(Myopic)),
-        "selfish" => Objective::Selfish,
-        "courteous" => Objective::Courteous,
-        other => {
-            return Err(Failure::input(format!(
-                "unknown policy `{other}`: expected `myopic`, `selfish` or `courteous`"
-            )))
-        }
-    };
+    match args.policy.as_str() {
+        "myopic" => Ok(None),
+        "selfish" => Ok(Some(Objective::Selfish)),
+        "courteous" => Ok(Some(Objective::Courteous)),
+        other => Err(Failure::input(format!(
+            "unknown policy `{other}`: expected `myopic`, `selfish` or `courteous`"
+        ))),
+    }
+}
+
+/// The policy for `objective` in `world` (an anticipatory one has an oracle of its own world).
+fn policy_for(objective: Option<Objective>, world: &World) -> Result<Box<dyn Policy>, Failure> {
+    let Some(objective) = objective else { return Ok(Box::new(Myopic)) };
     let oracle = OracleEstimator::new(world).map_err(|e| Failure::input(e.to_string()))?;
     Ok(Box::new(Anticipatory::new(objective, Box::new(oracle), SamplingOptions::default())))
 }
 
-fn summary(args: &SimulateArgs, kind: WorldKind, robots: &[String]) -> Result<(String, i32), Failure> {
+fn summary(
+    args: &SimulateArgs,
+    kind: WorldKind,
+    robots: &[String],
+    objective: Option<Objective>,
+) -> Result<(String, i32), Failure> {
     let clock = std::time::Instant::now();
     let mut results = Vec::new();
     for seed in args.seed..args.seed + args.sequences {
         let world = World::generate(kind, seed);
-        let mut policy = make_policy(args, &world)?;
+        let mut policy = policy_for(objective, &world)?;
         let r = simulate(&world, robots, args.tasks_per_robot, policy.as_mut(), seed)
             .map_err(|e| Failure::input(e.to_string()))?;
         eprint!("\rsequence {}/{}", results.len() + 1, args.sequences);

@@ -61,15 +61,20 @@ impl OracleEstimator {
     /// probability: the terms of the expectation, for people who want to see them.
     pub fn task_costs(&mut self, state: &State, robot: &str) -> Result<Vec<(Task, f64, u64)>, CoreError> {
         let start = self.world.with_acting(state, robot)?;
-        // `with_acting` has checked the robot, and every robot has responsibilities.
+        Ok(self.costs_from(&start, robot))
+    }
+
+    /// The terms of the expectation from `start`, in which `robot` (checked) already acts.
+    fn costs_from(&mut self, start: &State, robot: &str) -> Vec<(Task, f64, u64)> {
+        // Every robot has responsibilities.
         let tasks = &self.goals[robot];
         let mut out = Vec::with_capacity(tasks.len());
         for (task, goal, p) in tasks {
             self.searches += 1;
-            let cost = plan_task(&self.grounded, &start, goal).map_or(FAILED_TASK_COST, |plan| plan.cost);
+            let cost = plan_task(&self.grounded, start, goal).map_or(FAILED_TASK_COST, |plan| plan.cost);
             out.push((task.clone(), *p, cost));
         }
-        Ok(out)
+        out
     }
 
     fn value(&mut self, state: &State, robot: &str) -> Result<f64, CoreError> {
@@ -77,7 +82,7 @@ impl OracleEstimator {
         if let Some(&v) = self.cache.get(&key) {
             return Ok(v);
         }
-        let v = self.task_costs(state, robot)?.iter().map(|(_, p, c)| p * *c as f64).sum();
+        let v = self.costs_from(&key.1, robot).iter().map(|(_, p, c)| p * *c as f64).sum();
         self.cache.insert(key, v);
         Ok(v)
     }

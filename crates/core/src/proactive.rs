@@ -15,7 +15,7 @@ use crate::policy::{plan_with, proxy_search_portfolio, Decision};
 use crate::sampling::{object_proposals, Proxy};
 use crate::simulate::Interlude;
 use crate::world::World;
-use courtesy_planner::{Conjunction, Cost, Goal, Grounded, Plan, State};
+use courtesy_planner::{Cost, Goal, Grounded, Plan, State};
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
@@ -114,15 +114,10 @@ impl Proactive {
 
     fn plan_to(&self, start: &State, literals: &[&Proxy]) -> Option<Plan> {
         let hand_free = self.grounded.fact(&format!("(hand-free {})", self.robot))?;
-        let mut goal = Conjunction { pos: vec![hand_free], neg: Vec::new() };
-        for p in literals {
-            goal.pos.extend(&p.literals.pos);
-            goal.neg.extend(&p.literals.neg);
-        }
-        if goal.pos.iter().any(|f| goal.neg.contains(f)) {
+        let goal = literals.iter().fold(Goal::all_of(vec![hand_free]), |g, p| g.and(&p.literals));
+        if goal.alternatives.is_empty() {
             return None;
         }
-        let goal = Goal { alternatives: vec![goal] };
         let plan = plan_with(&self.grounded, start, &goal, &proxy_search_portfolio())?;
         (plan.cost <= self.options.budget).then_some(plan)
     }

@@ -197,7 +197,7 @@ fn record(
     planner_ms: f64,
 ) -> StepRecord {
     let plan: Vec<String> = d.plan.names(grounded.task()).into_iter().map(str::to_string).collect();
-    let help_calls = plan.iter().filter(|s| s.starts_with("(help-")).count();
+    let help_calls = crate::sampling::help_calls(grounded, &d.plan);
     StepRecord {
         step,
         robot: robot.to_string(),
