@@ -1,8 +1,10 @@
 //! `courtesy simulate`: run one persistent task sequence and print what each task cost.
 
 use crate::load::Failure;
+use courtesy_core::session::POLICIES;
 use courtesy_core::{
-    simulate, Anticipatory, Myopic, Objective, OracleEstimator, Policy, SamplingOptions, World, WorldKind,
+    simulate, Anticipatory, Myopic, Objective, OracleEstimator, Policy, SamplingOptions, Scenario, Session,
+    World, WorldKind,
 };
 use std::fmt::Write;
 
@@ -10,8 +12,13 @@ use std::fmt::Write;
 #[derive(clap::Args, Debug)]
 pub struct SimulateArgs {
     /// `restaurant` or `home`.
-    #[arg(long)]
-    pub world: String,
+    #[arg(long, required_unless_present = "scenario")]
+    pub world: Option<String>,
+    /// Replay a scenario from the web app (the text after `#` in its URL, e.g.
+    /// `w=restaurant&s=3&r=cook.server&e=mvo:pan1:sink&t=cook:make-oats`): its edited world,
+    /// robots and tasks, planned by myopic, selfish and courteous side by side as in the app.
+    #[arg(long, conflicts_with_all = ["world", "robots", "sequences", "seed"])]
+    pub scenario: Option<String>,
     /// Robots present, comma-separated (e.g. `cook,server,cleaner`); all by default.
     #[arg(long, value_delimiter = ',')]
     pub robots: Vec<String>,
@@ -43,11 +50,15 @@ pub struct SimulateArgs {
 
 /// Runs `simulate`.
 pub fn run(args: &SimulateArgs) -> Result<(String, i32), Failure> {
+    if let Some(text) = &args.scenario {
+        return replay(args, text);
+    }
     if args.tasks_per_robot == 0 || args.sequences == 0 {
         return Err(Failure::input("--tasks-per-robot and --sequences must be at least 1".into()));
     }
+    let world_name = args.world.as_deref().expect("clap requires --world without --scenario");
     let kind: WorldKind =
-        args.world.parse().map_err(|e: courtesy_core::CoreError| Failure::input(e.to_string()))?;
+        world_name.parse().map_err(|e: courtesy_core::CoreError| Failure::input(e.to_string()))?;
     let world = World::generate(kind, args.seed);
     let robots = if args.robots.is_empty() { world.robot_ids() } else { args.robots.clone() };
     crate::bench_cmd::check_robots(&world, &robots)?;
@@ -102,6 +113,50 @@ pub fn run(args: &SimulateArgs) -> Result<(String, i32), Failure> {
         }
     }
     let _ = writeln!(out, "total cost {:.1} s, {} help calls", result.total_cost, result.help_calls);
+    Ok((out, 0))
+}
+
+/// `--scenario`: every policy through the scenario's tasks, as the web app steps them.
+fn replay(args: &SimulateArgs, text: &str) -> Result<(String, i32), Failure> {
+    let scenario = Scenario::decode(text).map_err(|e| Failure::input(e.to_string()))?;
+    let (_, steps) = Session::replay(&scenario, &POLICIES, &args.estimator, SamplingOptions::default())
+        .map_err(|e| Failure::input(e.to_string()))?;
+    let totals: Vec<f64> =
+        (0..POLICIES.len()).map(|p| steps.iter().map(|s| s[p].record.cost).sum()).collect();
+    if args.json {
+        let v = serde_json::json!({
+            "scenario": scenario.encode(), "policies": POLICIES, "totals": totals,
+            "steps": steps.iter().map(|s| s.iter().map(|v| &v.record).collect::<Vec<_>>()).collect::<Vec<_>>(),
+        });
+        return Ok((serde_json::to_string_pretty(&v).expect("json") + "\n", 0));
+    }
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "{} world, seed {}, {} edits, robots {}",
+        scenario.kind.name(),
+        scenario.seed,
+        scenario.edits.len(),
+        scenario.robots.join(",")
+    );
+    let _ = write!(out, "{:>4}  {:<8} {:<24}", "step", "robot", "task");
+    for p in POLICIES {
+        let _ = write!(out, " {:>10} {:>4}", format!("{p} (s)"), "help");
+    }
+    out.push('\n');
+    for (i, (task, views)) in scenario.tasks.iter().zip(&steps).enumerate() {
+        let _ = write!(out, "{:>4}  {:<8} {:<24}", i + 1, task.robot, task.to_string());
+        for v in views {
+            let cost = if v.record.failed { "NO PLAN".to_string() } else { format!("{:.1}", v.record.cost) };
+            let _ = write!(out, " {cost:>10} {:>4}", v.record.help_calls);
+        }
+        out.push('\n');
+    }
+    let _ = write!(out, "{:>4}  {:<33}", "", "total");
+    for t in &totals {
+        let _ = write!(out, " {t:>10.1} {:>4}", "");
+    }
+    out.push('\n');
     Ok((out, 0))
 }
 

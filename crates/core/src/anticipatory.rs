@@ -11,7 +11,7 @@ use crate::error::CoreError;
 use crate::estimate::Estimator;
 use crate::policy::{plan_task, Decision, Policy, StepContext};
 use crate::sampling::{focused_sampling, Candidate, SamplingOptions};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Whose future a policy anticipates.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -43,7 +43,7 @@ impl Objective {
 }
 
 /// One candidate as the policy scored it: the "why this plan" of a step.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ScoredCandidate {
     /// The goal augmentation that produced it (empty: the base plan).
     pub augmentation: Vec<String>,
@@ -59,6 +59,14 @@ pub struct ScoredCandidate {
     pub total: f64,
     /// Whether the policy chose it.
     pub chosen: bool,
+    /// Its terminal state (not serialised, and empty when read back: it only means something
+    /// with its grounding; the web app gets it described as facts).
+    #[serde(skip, default = "no_state")]
+    pub end: courtesy_planner::State,
+}
+
+fn no_state() -> courtesy_planner::State {
+    courtesy_planner::State::empty(0)
 }
 
 /// Selfish or courteous anticipatory planning with an estimator of `V_ap`.
@@ -101,6 +109,7 @@ impl Anticipatory {
                     anticipatory: robots.iter().cloned().zip(v.iter().map(|x| x / 10.0)).collect(),
                     total: (c.plan.cost as f64 + future) / 10.0,
                     chosen: false,
+                    end: c.end.clone(),
                 }
             })
             .collect();
@@ -164,6 +173,7 @@ mod tests {
             anticipatory: Vec::new(),
             total,
             chosen: false,
+            end: courtesy_planner::State::empty(0),
         }
     }
 

@@ -37,4 +37,26 @@ pub enum CoreError {
     /// A task goal did not parse against the domain (a bug in a world generator).
     #[error("task goal: {0}")]
     Goal(#[from] GoalError),
+    /// An edit that cannot be made to the world.
+    #[error("cannot {edit}: {reason}")]
+    Edit {
+        /// The edit, in its text form.
+        edit: String,
+        /// Why not.
+        reason: String,
+    },
+    /// A part of a scenario's text that does not read.
+    #[error("cannot read `{part}` of the scenario: {reason}")]
+    Scenario {
+        /// The offending part.
+        part: String,
+        /// What was expected.
+        reason: String,
+    },
+    /// A policy name that does not exist.
+    #[error("unknown policy `{0}`: expected myopic, selfish or courteous")]
+    UnknownPolicy(String),
+    /// An estimator that does not exist or is not available.
+    #[error("estimator `{0}` is not available: expected `oracle` (the learned estimators arrive with trained models)")]
+    UnknownEstimator(String),
 }

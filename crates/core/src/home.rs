@@ -121,12 +121,10 @@ fn layout(seed: u64) -> (Layout, Vec<Vec<(&'static str, bool)>>) {
     (Layout { rooms, doors, fixtures }, specs)
 }
 
-/// Draws the home for `seed`.
-pub fn generate(seed: u64) -> World {
-    let (layout, specs) = layout(seed);
-    let r = &mut rng(seed, 2);
+/// The two organisers; both reach every fixture.
+pub(crate) fn robots(layout: &Layout) -> Vec<Robot> {
     let all: Vec<String> = layout.fixtures.iter().map(|f| f.name.clone()).collect();
-    let robots = vec![
+    vec![
         Robot {
             id: "kitchen".into(),
             description: "kitchen organiser: counters, food, dishes and trash".into(),
@@ -136,16 +134,28 @@ pub fn generate(seed: u64) -> World {
         Robot {
             id: "living".into(),
             description: "living-room organiser: sofa, desk, pillows and containers".into(),
-            reach: all.clone(),
+            reach: all,
             capabilities: vec![],
         },
-    ];
-    let mut statics = Vec::new();
-    for (f, (_, openable)) in layout.fixtures.iter().zip(specs.iter().flatten()) {
-        if *openable {
-            statics.push(Fact::new("openable", &[&f.name]));
-        }
-    }
+    ]
+}
+
+/// Fixtures with a door to open: the fridge and the drawer.
+pub(crate) fn openable(class: &str) -> bool {
+    matches!(class, "fridge" | "drawer")
+}
+
+/// The static facts: which fixtures open.
+pub(crate) fn statics(layout: &Layout) -> Vec<Fact> {
+    layout.fixtures.iter().filter(|f| openable(&f.class)).map(|f| Fact::new("openable", &[&f.name])).collect()
+}
+
+/// Draws the home for `seed`.
+pub fn generate(seed: u64) -> World {
+    let (layout, specs) = layout(seed);
+    let r = &mut rng(seed, 2);
+    let robots = robots(&layout);
+    let statics = statics(&layout);
     // Objects: a random subset of each class, strewn on open surfaces (food maybe in the fridge).
     let surfaces: Vec<&str> = layout
         .fixtures

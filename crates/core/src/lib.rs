@@ -10,12 +10,15 @@
 //!   under a [`Policy`]: [`Myopic`], or [`Anticipatory`] (selfish or courteous), which picks
 //!   among the candidate plans of [`focused_sampling`] by plan cost plus anticipatory cost;
 //! - [`Estimator`]: anticipatory cost `V_ap^r(s)`, exact with [`OracleEstimator`];
-//! - [`Proactive`]: a robot without tasks readying the world for the others between tasks.
+//! - [`Proactive`]: a robot without tasks readying the world for the others between tasks;
+//! - [`edit`]: changing a world by hand; [`Scenario`]: a world, its edits, robots and tasks as
+//!   one line of text; [`Session`]: stepping every policy through tasks one at a time.
 //!
 //! Pure Rust, no threads or files: it compiles to wasm32 unchanged. Randomness comes only from
 //! seeds passed in.
 
 pub mod anticipatory;
+pub mod edit;
 pub mod error;
 pub mod estimate;
 pub mod fact;
@@ -26,6 +29,8 @@ pub mod policy;
 pub mod proactive;
 pub mod restaurant;
 pub mod sampling;
+pub mod scenario;
+pub mod session;
 pub mod simulate;
 pub mod svg;
 pub mod task;
@@ -38,6 +43,8 @@ pub use fact::Fact;
 pub use policy::{Decision, Myopic, Policy, StepContext};
 pub use proactive::{Proactive, ProactiveOptions};
 pub use sampling::{focused_sampling, Candidate, SamplingOptions};
+pub use scenario::Scenario;
+pub use session::{Session, StepView};
 pub use simulate::{
     draw_sequence, run_sequence, run_sequence_with, simulate, Interlude, SequenceResult, StepRecord,
     FAILED_TASK_COST,

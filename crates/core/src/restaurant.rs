@@ -23,6 +23,9 @@ const KITCHEN: [(&str, bool); 7] = [
 const FOODS: [(&str, bool); 5] =
     [("pasta", true), ("oats", true), ("sauce", false), ("milk", false), ("coffee", false)];
 
+/// The foods' names.
+pub(crate) const FOOD_NAMES: [&str; 5] = ["pasta", "oats", "sauce", "milk", "coffee"];
+
 fn layout(seed: u64) -> Layout {
     let r = &mut rng(seed, 1);
     let (kw, kd) = (metres(r, 5.5, 7.0), metres(r, 7.0, 9.0));
@@ -62,7 +65,8 @@ fn layout(seed: u64) -> Layout {
     Layout { rooms: vec![kitchen, dining], doors: vec![door], fixtures }
 }
 
-fn robots(layout: &Layout) -> Vec<Robot> {
+/// The three robots, whose reach follows from the fixtures' classes and heights.
+pub(crate) fn robots(layout: &Layout) -> Vec<Robot> {
     let names = |keep: &dyn Fn(&Fixture) -> bool| {
         layout.fixtures.iter().filter(|f| keep(f)).map(|f| f.name.clone()).collect()
     };
@@ -116,23 +120,8 @@ pub fn generate(seed: u64) -> World {
         }
     }
 
-    let mut statics = vec![
-        Fact::new("stove", &["stove"]),
-        Fact::new("slot", &["stove"]),
-        Fact::new("sink", &["sink"]),
-        Fact::new("pantry", &["pantry"]),
-    ];
-    statics.extend(tables.iter().map(|t| Fact::new("dining", &[t])));
-    for (food, cooked) in FOODS {
-        if cooked {
-            statics.push(Fact::new("needs-cooking", &[food]));
-        }
-    }
-    statics.extend(boxes.iter().map(|(b, f)| Fact::new("box-of", &[b, f])));
-    for robot in &robots {
-        statics.extend(robot.capabilities.iter().map(|c| Fact::new(c, &[&robot.id])));
-        statics.extend(robot.reach.iter().map(|l| Fact::new("can-reach", &[&robot.id, l])));
-    }
+    let box_of: Vec<(String, String)> = boxes.iter().map(|(b, f)| (b.clone(), f.to_string())).collect();
+    let statics = statics(&layout, &robots, &box_of);
 
     // Initial state: enough clean cookware within everyone's reach that every task can start;
     // the rest scattered, some of it dirty, some boxes empty, perhaps a pan left on the stove.
@@ -183,10 +172,53 @@ pub fn generate(seed: u64) -> World {
     }
 
     let symbols = FOODS.iter().map(|(f, _)| (f.to_string(), "food".to_string())).collect();
+    let responsibilities = responsibilities(&layout);
+    World::assemble(
+        WorldKind::Restaurant,
+        seed,
+        layout,
+        robots,
+        objects,
+        symbols,
+        statics,
+        init,
+        responsibilities,
+    )
+}
+
+/// The static facts: fixture roles, which foods need cooking, which box holds which food, and
+/// the robots' capabilities and reach.
+pub(crate) fn statics(layout: &Layout, robots: &[Robot], box_of: &[(String, String)]) -> Vec<Fact> {
+    let mut statics = vec![
+        Fact::new("stove", &["stove"]),
+        Fact::new("slot", &["stove"]),
+        Fact::new("sink", &["sink"]),
+        Fact::new("pantry", &["pantry"]),
+    ];
+    statics.extend(
+        layout.fixtures.iter().filter(|f| f.class == "dining-table").map(|f| Fact::new("dining", &[&f.name])),
+    );
+    for (food, cooked) in FOODS {
+        if cooked {
+            statics.push(Fact::new("needs-cooking", &[food]));
+        }
+    }
+    statics.extend(box_of.iter().map(|(b, f)| Fact::new("box-of", &[b, f])));
+    for robot in robots {
+        statics.extend(robot.capabilities.iter().map(|c| Fact::new(c, &[&robot.id])));
+        statics.extend(robot.reach.iter().map(|l| Fact::new("can-reach", &[&robot.id, l])));
+    }
+    statics
+}
+
+/// Each robot's responsibilities; the Server's name the dining tables.
+pub(crate) fn responsibilities(layout: &Layout) -> Vec<Responsibilities> {
+    let tables: Vec<String> =
+        layout.fixtures.iter().filter(|f| f.class == "dining-table").map(|f| f.name.clone()).collect();
     let one = |v: &[String]| v.iter().map(|x| vec![x.clone()]).collect::<Vec<_>>();
     let foods: Vec<String> = FOODS.iter().map(|(f, _)| f.to_string()).collect();
     let kinds: Vec<String> = ["pan", "bowl", "mug"].iter().map(|s| s.to_string()).collect();
-    let responsibilities = vec![
+    vec![
         Responsibilities::new(
             "cook",
             &[("make-pasta", 0.4, vec![]), ("make-oats", 0.35, vec![]), ("make-coffee", 0.25, vec![])],
@@ -204,18 +236,12 @@ pub fn generate(seed: u64) -> World {
             "cleaner",
             &[("clean-item", 0.5, one(&kinds)), ("clear-containers", 0.5, vec![])],
         ),
-    ];
-    World::assemble(
-        WorldKind::Restaurant,
-        seed,
-        layout,
-        robots,
-        objects,
-        symbols,
-        statics,
-        init,
-        responsibilities,
-    )
+    ]
+}
+
+/// Whether `food` must be cooked before it is served.
+pub(crate) fn needs_cooking(food: &str) -> Option<bool> {
+    FOODS.iter().find(|(f, _)| *f == food).map(|(_, c)| *c)
 }
 
 /// The goal of a restaurant task; every goal also asks the acting robot's hand to be free.

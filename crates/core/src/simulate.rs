@@ -10,7 +10,7 @@ use crate::world::World;
 use courtesy_planner::State;
 use rand::seq::SliceRandom;
 use rand::Rng;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use web_time::Instant;
 
 /// What a task costs when no plan is found for it, in tenths of a second (400 s: four help
@@ -18,7 +18,7 @@ use web_time::Instant;
 pub const FAILED_TASK_COST: u64 = 4000;
 
 /// One task of a sequence, as it went.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StepRecord {
     /// Position in the sequence, from 1.
     pub step: usize,
@@ -127,42 +127,12 @@ pub fn run_sequence_with(
         robots_present.iter().filter(|r| tasks.iter().any(|t| &t.robot == *r)).cloned().collect();
     let mut steps = Vec::with_capacity(tasks.len());
     let mut interludes = Vec::new();
+    let frame = Frame { world, grounded: &grounded, present: robots_present, tasked: &tasked };
     for (i, task) in tasks.iter().enumerate() {
-        let start = world.with_acting(&state, &task.robot)?;
-        let goal = world.goal(task)?;
-        let ctx = StepContext {
-            world,
-            grounded: &grounded,
-            state: &start,
-            task,
-            goal: &goal,
-            present: robots_present,
-            tasked: &tasked,
-            is_last: i + 1 == tasks.len(),
-        };
-        let clock = Instant::now();
-        let decision = policy.decide(&ctx)?;
-        let planner_ms = clock.elapsed().as_secs_f64() * 1e3;
-        let label = task.to_string();
-        let step = match decision {
-            Some(d) => {
-                let mut r = record(&grounded, i + 1, &task.robot, label, &d, planner_ms);
-                r.candidates = policy.explanation().to_vec();
-                state = d.end;
-                r
-            }
-            None => StepRecord {
-                step: i + 1,
-                robot: task.robot.clone(),
-                task: label,
-                cost: FAILED_TASK_COST as f64 / 10.0,
-                help_calls: 0,
-                failed: true,
-                plan: Vec::new(),
-                planner_ms,
-                candidates: Vec::new(),
-            },
-        };
+        let (step, decision) = frame.step(&state, task, policy, i + 1, i + 1 == tasks.len())?;
+        if let Some(d) = decision {
+            state = d.end;
+        }
         steps.push(step);
         if let Some(helper) = interlude.as_deref_mut() {
             if i + 1 < tasks.len() {
@@ -186,6 +156,67 @@ pub fn run_sequence_with(
         steps,
         interludes,
     })
+}
+
+/// What stays fixed while the tasks of a sequence are planned one after another.
+pub struct Frame<'a> {
+    /// The world.
+    pub world: &'a World,
+    /// Its grounded task.
+    pub grounded: &'a courtesy_planner::Grounded,
+    /// The robots present.
+    pub present: &'a [String],
+    /// The robots that receive tasks.
+    pub tasked: &'a [String],
+}
+
+impl Frame<'_> {
+    /// Plans `task` (the `number`-th, 1-based) from `state` under `policy`: its record, and the
+    /// decision (none if no plan was found: the task then costs [`FAILED_TASK_COST`]).
+    pub fn step(
+        &self,
+        state: &State,
+        task: &Task,
+        policy: &mut dyn Policy,
+        number: usize,
+        is_last: bool,
+    ) -> Result<(StepRecord, Option<Decision>), CoreError> {
+        let start = self.world.with_acting(state, &task.robot)?;
+        let goal = self.world.goal(task)?;
+        let ctx = StepContext {
+            world: self.world,
+            grounded: self.grounded,
+            state: &start,
+            task,
+            goal: &goal,
+            present: self.present,
+            tasked: self.tasked,
+            is_last,
+        };
+        let clock = Instant::now();
+        let decision = policy.decide(&ctx)?;
+        let planner_ms = clock.elapsed().as_secs_f64() * 1e3;
+        let label = task.to_string();
+        let step = match &decision {
+            Some(d) => {
+                let mut r = record(self.grounded, number, &task.robot, label, d, planner_ms);
+                r.candidates = policy.explanation().to_vec();
+                r
+            }
+            None => StepRecord {
+                step: number,
+                robot: task.robot.clone(),
+                task: label,
+                cost: FAILED_TASK_COST as f64 / 10.0,
+                help_calls: 0,
+                failed: true,
+                plan: Vec::new(),
+                planner_ms,
+                candidates: Vec::new(),
+            },
+        };
+        Ok((step, decision))
+    }
 }
 
 fn record(

@@ -1,10 +1,10 @@
 //! Tasks and responsibilities: what a robot may be asked to do, and how likely each request is.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::fmt;
 
 /// A request to one robot: a task id (kebab-case) with its arguments, e.g. `serve-food table2`.
-#[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 pub struct Task {
     /// The robot asked.
     pub robot: String,

@@ -7,12 +7,12 @@ use crate::layout::Layout;
 use crate::task::{Responsibilities, Task};
 use courtesy_pddl::{self as pddl, Source};
 use courtesy_planner::{Goal, Grounded, State};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::fmt::Write;
 use std::sync::{Arc, OnceLock};
 
 /// The two environments of the paper.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum WorldKind {
     /// Cook, Server and Cleaner with distinct capabilities, and a costly `help`.
@@ -119,6 +119,22 @@ impl std::fmt::Debug for World {
     }
 }
 
+/// Walking times between every pair of fixtures, or the first fixture no path reaches.
+pub(crate) fn travel(layout: &Layout) -> Result<Vec<Vec<u64>>, String> {
+    let rows = layout.travel_tenths();
+    let mut out = Vec::with_capacity(rows.len());
+    for (i, row) in rows.into_iter().enumerate() {
+        match row.iter().position(Option::is_none) {
+            Some(j) => {
+                let (a, b) = (&layout.fixtures[i].name, &layout.fixtures[j].name);
+                return Err(format!("no path leads from `{a}` to `{b}`"));
+            }
+            None => out.push(row.into_iter().flatten().collect()),
+        }
+    }
+    Ok(out)
+}
+
 /// Predicates a world keeps fluent although no action changes them: who acts and who is here.
 const CALLER_FLUENTS: [&str; 2] = ["acting", "present"];
 
@@ -144,11 +160,7 @@ impl World {
         init: Vec<Fact>,
         responsibilities: Vec<Responsibilities>,
     ) -> World {
-        let travel = layout
-            .travel_tenths()
-            .into_iter()
-            .map(|row| row.into_iter().map(|d| d.expect("generated layouts are connected")).collect())
-            .collect();
+        let travel = travel(&layout).expect("generated layouts are connected");
         World {
             kind,
             seed,
@@ -156,6 +168,33 @@ impl World {
             robots,
             objects,
             symbols,
+            statics,
+            init,
+            travel,
+            responsibilities,
+            grounded: OnceLock::new(),
+        }
+    }
+
+    /// This world with new parts (an edit's result); kind, seed and symbols stay.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn rebuilt(
+        &self,
+        layout: Layout,
+        robots: Vec<Robot>,
+        objects: Vec<Object>,
+        statics: Vec<Fact>,
+        init: Vec<Fact>,
+        travel: Vec<Vec<u64>>,
+        responsibilities: Vec<Responsibilities>,
+    ) -> World {
+        World {
+            kind: self.kind,
+            seed: self.seed,
+            layout,
+            robots,
+            objects,
+            symbols: self.symbols.clone(),
             statics,
             init,
             travel,

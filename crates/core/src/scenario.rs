@@ -1,0 +1,225 @@
+//! A scenario: everything that reproduces a session — the generated world (kind and seed), the
+//! user's edits to it, the robots present and the tasks given so far. Its text form fits in a
+//! URL fragment, so a link (or `courtesy simulate --scenario`) replays it exactly:
+//!
+//! `w=restaurant&s=3&r=cook.server.cleaner&e=mvo:pan1:sink;set:pan1:dirty:1&t=cook:make-pasta;server:serve-food:table1`
+
+use crate::edit::{apply_all, Edit};
+use crate::error::CoreError;
+use crate::gen::rng;
+use crate::task::Task;
+use crate::world::{World, WorldKind};
+use rand::Rng;
+use serde::{Deserialize, Serialize};
+
+/// A reproducible session.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Scenario {
+    /// Restaurant or home.
+    pub kind: WorldKind,
+    /// The world's seed; random tasks are drawn from it too.
+    pub seed: u64,
+    /// Edits to the generated world, in order.
+    pub edits: Vec<Edit>,
+    /// The robots present.
+    pub robots: Vec<String>,
+    /// The tasks given, in order.
+    pub tasks: Vec<Task>,
+}
+
+impl Scenario {
+    /// The generated world of `kind` for `seed`, unedited, with every robot present and no tasks.
+    pub fn new(kind: WorldKind, seed: u64) -> Scenario {
+        let robots = World::generate(kind, seed).robot_ids();
+        Scenario { kind, seed, edits: Vec::new(), robots, tasks: Vec::new() }
+    }
+
+    /// The edited world. An edit that fails is named by its position.
+    pub fn world(&self) -> Result<World, CoreError> {
+        let world = World::generate(self.kind, self.seed);
+        apply_all(&world, &self.edits).map_err(|(i, e)| match e {
+            CoreError::Edit { edit, reason } => {
+                CoreError::Edit { edit: format!("{edit} (edit {})", i + 1), reason }
+            }
+            other => other,
+        })
+    }
+
+    /// Checks the robots and tasks against `world` (the scenario's own).
+    pub fn check(&self, world: &World) -> Result<(), CoreError> {
+        if self.robots.is_empty() {
+            return Err(CoreError::NoRobots);
+        }
+        for r in &self.robots {
+            world.robot(r)?;
+        }
+        for t in &self.tasks {
+            if !self.robots.contains(&t.robot) {
+                return Err(CoreError::Scenario {
+                    part: format!("{}:{}", t.robot, t),
+                    reason: format!("`{}` is not present (present: {})", t.robot, self.robots.join(", ")),
+                });
+            }
+            world.task(&t.robot, &t.id, &t.args)?;
+        }
+        Ok(())
+    }
+
+    /// The task drawn at random for step `step` (0-based): a robot present, uniformly, then a
+    /// task by its responsibilities' probabilities. It depends only on the seed and the step.
+    pub fn draw_task(&self, world: &World, step: usize) -> Result<Task, CoreError> {
+        if self.robots.is_empty() {
+            return Err(CoreError::NoRobots);
+        }
+        let r = &mut rng(self.seed, 1000 + step as u64);
+        let robot = &self.robots[r.random_range(0..self.robots.len())];
+        Ok(world.responsibilities(robot)?.draw(r.random::<f64>()).clone())
+    }
+
+    /// The text form (see the module documentation).
+    pub fn encode(&self) -> String {
+        let edits: Vec<String> = self.edits.iter().map(Edit::to_string).collect();
+        let tasks: Vec<String> = self.tasks.iter().map(task_text).collect();
+        let mut out = format!("w={}&s={}&r={}", self.kind.name(), self.seed, self.robots.join("."));
+        if !edits.is_empty() {
+            out.push_str(&format!("&e={}", edits.join(";")));
+        }
+        if !tasks.is_empty() {
+            out.push_str(&format!("&t={}", tasks.join(";")));
+        }
+        out
+    }
+
+    /// Reads the text form; a leading `#` or `?` is ignored. Robots and tasks are checked by
+    /// [`Scenario::check`], not here.
+    pub fn decode(text: &str) -> Result<Scenario, CoreError> {
+        let text = text.trim().trim_start_matches(['#', '?']);
+        let bad = |part: &str, reason: &str| CoreError::Scenario {
+            part: part.to_string(),
+            reason: reason.to_string(),
+        };
+        let (mut kind, mut seed, mut robots, mut edits, mut tasks) =
+            (None, None, None, Vec::new(), Vec::new());
+        for pair in text.split('&').filter(|p| !p.is_empty()) {
+            let (key, value) = pair.split_once('=').ok_or_else(|| bad(pair, "expected key=value"))?;
+            match key {
+                "w" => kind = Some(value.parse::<WorldKind>()?),
+                "s" => {
+                    seed = Some(value.parse::<u64>().map_err(|_| bad(pair, "the seed is a whole number"))?)
+                }
+                "r" => {
+                    robots = Some(value.split('.').filter(|r| !r.is_empty()).map(str::to_string).collect())
+                }
+                "e" => {
+                    edits = value
+                        .split(';')
+                        .filter(|e| !e.is_empty())
+                        .map(str::parse)
+                        .collect::<Result<_, _>>()?
+                }
+                "t" => {
+                    tasks = value
+                        .split(';')
+                        .filter(|t| !t.is_empty())
+                        .map(parse_task)
+                        .collect::<Result<_, _>>()?
+                }
+                _ => return Err(bad(pair, "keys are w (world), s (seed), r (robots), e (edits), t (tasks)")),
+            }
+        }
+        let kind = kind.ok_or_else(|| bad(text, "no world: add w=restaurant or w=home"))?;
+        let seed = seed.ok_or_else(|| bad(text, "no seed: add s=<number>"))?;
+        let robots = match robots {
+            Some(r) => r,
+            None => World::generate(kind, seed).robot_ids(),
+        };
+        Ok(Scenario { kind, seed, edits, robots, tasks })
+    }
+}
+
+/// `robot:task[:arg...]`.
+fn task_text(t: &Task) -> String {
+    let mut s = format!("{}:{}", t.robot, t.id);
+    for a in &t.args {
+        s.push(':');
+        s.push_str(a);
+    }
+    s
+}
+
+fn parse_task(text: &str) -> Result<Task, CoreError> {
+    let p: Vec<&str> = text.split(':').collect();
+    if p.len() < 2 || p.iter().any(|s| s.is_empty()) {
+        return Err(CoreError::Scenario {
+            part: text.to_string(),
+            reason: "a task is robot:task[:argument]".into(),
+        });
+    }
+    Ok(Task {
+        robot: p[0].to_string(),
+        id: p[1].to_string(),
+        args: p[2..].iter().map(|s| s.to_string()).collect(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_text_form_round_trips() {
+        let text = "w=restaurant&s=3&r=cook.server&e=mvo:pan1:sink;set:pan1:dirty:1&t=cook:make-pasta;server:serve-food:table1";
+        let s = Scenario::decode(text).unwrap();
+        assert_eq!(s.edits.len(), 2);
+        assert_eq!(
+            s.tasks[1],
+            Task { robot: "server".into(), id: "serve-food".into(), args: vec!["table1".into()] }
+        );
+        assert_eq!(s.encode(), text);
+        assert_eq!(Scenario::decode(&format!("#{text}")).unwrap(), s);
+        let s = Scenario::decode("w=home&s=2").unwrap();
+        assert_eq!(s.robots, ["kitchen", "living"]);
+        assert_eq!(Scenario::decode(&s.encode()).unwrap(), s);
+    }
+
+    #[test]
+    fn bad_text_is_named() {
+        for (text, says) in [
+            ("w=kitchen&s=1", "unknown world `kitchen`"),
+            ("w=home&s=x", "the seed is a whole number"),
+            ("w=home", "no seed"),
+            ("w=home&s=1&q=2", "keys are w"),
+            ("w=home&s=1&t=kitchen", "a task is robot:task"),
+            ("w=home&s=1&e=zap:x", "edits start with"),
+        ] {
+            let err = Scenario::decode(text).unwrap_err().to_string();
+            assert!(err.contains(says), "{text}: {err}");
+        }
+    }
+
+    #[test]
+    fn robots_tasks_and_edits_are_checked_against_the_world() {
+        let s = Scenario::decode("w=restaurant&s=1&r=cook.waiter").unwrap();
+        let w = s.world().unwrap();
+        assert!(s.check(&w).unwrap_err().to_string().contains("unknown robot `waiter`"));
+        let s = Scenario::decode("w=restaurant&s=1&r=cook&t=server:clear-table:table1").unwrap();
+        assert!(s.check(&w).unwrap_err().to_string().contains("`server` is not present"));
+        let s = Scenario::decode("w=restaurant&s=1&r=cook&t=cook:fly").unwrap();
+        assert!(s.check(&w).unwrap_err().to_string().contains("not among the responsibilities"));
+        let s = Scenario::decode("w=restaurant&s=1&e=mvo:bowl1:sink;rmf:stove").unwrap();
+        assert!(s.world().unwrap_err().to_string().contains("(edit 2)"));
+    }
+
+    #[test]
+    fn random_tasks_depend_on_seed_and_step_only() {
+        let s = Scenario::new(WorldKind::Restaurant, 5);
+        let w = s.world().unwrap();
+        let a: Vec<Task> = (0..8).map(|i| s.draw_task(&w, i).unwrap()).collect();
+        let b: Vec<Task> = (0..8).map(|i| s.draw_task(&w, i).unwrap()).collect();
+        assert_eq!(a, b);
+        assert!(a.iter().any(|t| t != &a[0]), "eight draws were all {:?}", a[0]);
+        let other = Scenario::new(WorldKind::Restaurant, 6);
+        let c: Vec<Task> = (0..8).map(|i| other.draw_task(&w, i).unwrap()).collect();
+        assert_ne!(a, c);
+    }
+}

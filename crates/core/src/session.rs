@@ -1,0 +1,291 @@
+//! An interactive session: tasks arrive one at a time, chosen by a person or drawn at random,
+//! and each policy plans them in its own copy of the world, so the copies diverge. What the web
+//! app steps, and what `courtesy simulate --scenario` replays.
+//!
+//! Unlike a benchmark sequence, a session has no known end: every robot present counts as one
+//! that will receive tasks, and no task is the last (none is planned myopically for that reason).
+
+use crate::anticipatory::{Anticipatory, Objective};
+use crate::error::CoreError;
+use crate::estimate::{OracleEstimator, Shared};
+use crate::policy::{Myopic, Policy};
+use crate::sampling::SamplingOptions;
+use crate::scenario::Scenario;
+use crate::simulate::{Frame, StepRecord};
+use crate::task::Task;
+use crate::world::World;
+use courtesy_planner::{Grounded, State};
+use serde::{Deserialize, Serialize};
+use std::sync::Arc;
+
+/// The policies a session can compare, in the order they are shown.
+pub const POLICIES: [&str; 3] = ["myopic", "selfish", "courteous"];
+
+/// The estimators of anticipatory cost a session can use.
+pub const ESTIMATORS: [&str; 2] = ["oracle", "learned"];
+
+/// One policy's step, with what it takes to show it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StepView {
+    /// The policy.
+    pub policy: String,
+    /// Task, plan, cost, help calls, planning time.
+    pub record: StepRecord,
+    /// The true facts after each action of the plan (the first entry: before it).
+    pub trajectory: Vec<Vec<String>>,
+    /// The courteous/selfish candidates' terminal states, in the order of `record.candidates`.
+    pub candidate_ends: Vec<Vec<String>>,
+}
+
+struct Track {
+    policy: Box<dyn Policy>,
+    /// The state before each step so far, and the current one last.
+    states: Vec<State>,
+}
+
+/// The policies' worlds of one session.
+pub struct Session {
+    world: World,
+    grounded: Arc<Grounded>,
+    present: Vec<String>,
+    tracks: Vec<Track>,
+}
+
+impl Session {
+    /// A session in `world` with `present` robots, comparing `policies` (names from
+    /// [`POLICIES`]); the anticipatory ones estimate with `estimator` (from [`ESTIMATORS`]).
+    pub fn new(
+        world: World,
+        present: Vec<String>,
+        policies: &[&str],
+        estimator: &str,
+        sampling: SamplingOptions,
+    ) -> Result<Session, CoreError> {
+        if present.is_empty() {
+            return Err(CoreError::NoRobots);
+        }
+        for r in &present {
+            world.robot(r)?;
+        }
+        let grounded = world.grounded()?;
+        let start = world.initial_state(&present)?;
+        let mut oracle: Option<Shared<OracleEstimator>> = None;
+        let mut tracks = Vec::new();
+        for &name in policies {
+            let policy: Box<dyn Policy> = match name {
+                "myopic" => Box::new(Myopic),
+                "selfish" | "courteous" => {
+                    let objective = if name == "selfish" { Objective::Selfish } else { Objective::Courteous };
+                    let estimator = match estimator {
+                        "oracle" => match &oracle {
+                            Some(o) => o.clone(),
+                            None => oracle.insert(Shared::new(OracleEstimator::new(&world)?)).clone(),
+                        },
+                        other => return Err(CoreError::UnknownEstimator(other.to_string())),
+                    };
+                    Box::new(Anticipatory::new(objective, Box::new(estimator), sampling.clone()))
+                }
+                other => return Err(CoreError::UnknownPolicy(other.to_string())),
+            };
+            tracks.push(Track { policy, states: vec![start.clone()] });
+        }
+        Ok(Session { world, grounded, present, tracks })
+    }
+
+    /// The session of `scenario` with its tasks already stepped (all policies).
+    pub fn replay(
+        scenario: &Scenario,
+        policies: &[&str],
+        estimator: &str,
+        sampling: SamplingOptions,
+    ) -> Result<(Session, Vec<Vec<StepView>>), CoreError> {
+        let world = scenario.world()?;
+        scenario.check(&world)?;
+        let mut session = Session::new(world, scenario.robots.clone(), policies, estimator, sampling)?;
+        let steps = scenario.tasks.iter().map(|t| session.step(t)).collect::<Result<Vec<_>, _>>()?;
+        Ok((session, steps))
+    }
+
+    /// The world.
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// How many tasks have been stepped.
+    pub fn steps(&self) -> usize {
+        self.tracks.first().map_or(0, |t| t.states.len() - 1)
+    }
+
+    /// The policies' names, in order.
+    pub fn policies(&self) -> Vec<&'static str> {
+        self.tracks.iter().map(|t| t.policy.name()).collect()
+    }
+
+    /// The current true facts in the world of policy `track`.
+    pub fn facts(&self, track: usize) -> Result<Vec<String>, CoreError> {
+        self.world.describe(self.tracks[track].states.last().expect("a track has a state"))
+    }
+
+    /// The PDDL problem of `task` from the current state of policy `track` (with the domain of
+    /// [`crate::WorldKind::domain_text`], what Fast Downward or VAL would be given).
+    pub fn problem_text(&self, track: usize, task: &Task) -> Result<String, CoreError> {
+        let state = self.tracks[track].states.last().expect("a track has a state");
+        self.world.problem_text(&self.world.with_acting(state, &task.robot)?, task)
+    }
+
+    /// Plans `task` with every policy, each from its own current state.
+    pub fn step(&mut self, task: &Task) -> Result<Vec<StepView>, CoreError> {
+        (0..self.tracks.len()).map(|i| self.step_track(i, task)).collect()
+    }
+
+    /// Plans `task` with policy `track` alone (call for every track, in turn, between undos:
+    /// the web app reports progress between them).
+    pub fn step_track(&mut self, track: usize, task: &Task) -> Result<StepView, CoreError> {
+        if !self.present.contains(&task.robot) {
+            return Err(CoreError::Scenario {
+                part: task.to_string(),
+                reason: format!("`{}` is not present (present: {})", task.robot, self.present.join(", ")),
+            });
+        }
+        self.world.task(&task.robot, &task.id, &task.args)?;
+        let frame = Frame {
+            world: &self.world,
+            grounded: &self.grounded,
+            present: &self.present,
+            tasked: &self.present,
+        };
+        let t = &mut self.tracks[track];
+        let state = t.states.last().expect("a track has a state").clone();
+        let number = t.states.len();
+        let (record, decision) = frame.step(&state, task, t.policy.as_mut(), number, false)?;
+        let g = self.grounded.task();
+        let mut trajectory = vec![self.world.describe(&frame.world.with_acting(&state, &task.robot)?)?];
+        let end = match &decision {
+            Some(d) => {
+                let mut s = frame.world.with_acting(&state, &task.robot)?;
+                for &op in &d.plan.ops {
+                    s = g.operators[op as usize].apply(&s);
+                    trajectory.push(self.world.describe(&s)?);
+                }
+                d.end.clone()
+            }
+            None => state,
+        };
+        let candidate_ends =
+            record.candidates.iter().map(|c| self.world.describe(&c.end)).collect::<Result<Vec<_>, _>>()?;
+        t.states.push(end);
+        Ok(StepView { policy: t.policy.name().to_string(), record, trajectory, candidate_ends })
+    }
+
+    /// Takes back the last step of every policy; false if there was none.
+    pub fn undo(&mut self) -> bool {
+        if self.steps() == 0 {
+            return false;
+        }
+        for t in &mut self.tracks {
+            if t.states.len() > 1 {
+                t.states.pop();
+            }
+        }
+        true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::world::WorldKind;
+
+    fn session(present: &[&str]) -> Session {
+        let world = World::generate(WorldKind::Restaurant, 2);
+        let present = present.iter().map(|s| s.to_string()).collect();
+        Session::new(world, present, &POLICIES, "oracle", SamplingOptions::default()).unwrap()
+    }
+
+    #[test]
+    fn each_policy_plans_in_its_own_world_and_undo_takes_a_step_back() {
+        let mut s = session(&["cook", "server", "cleaner"]);
+        let task = s.world().task("cook", "make-oats", &[]).unwrap();
+        let before: Vec<Vec<String>> = (0..3).map(|i| s.facts(i).unwrap()).collect();
+        let views = s.step(&task).unwrap();
+        assert_eq!(views.iter().map(|v| v.policy.as_str()).collect::<Vec<_>>(), POLICIES);
+        for (i, v) in views.iter().enumerate() {
+            assert!(!v.record.failed);
+            assert_eq!(v.trajectory.len(), v.record.plan.len() + 1);
+            let end: Vec<String> =
+                v.trajectory.last().unwrap().iter().filter(|f| !f.starts_with("(acting")).cloned().collect();
+            assert_eq!(
+                end,
+                s.facts(i).unwrap().into_iter().filter(|f| !f.starts_with("(acting")).collect::<Vec<_>>()
+            );
+        }
+        assert!(views[0].record.candidates.is_empty());
+        assert!(views[2].record.candidates.iter().filter(|c| c.chosen).count() == 1);
+        assert_eq!(views[2].candidate_ends.len(), views[2].record.candidates.len());
+        assert_eq!(s.steps(), 1);
+        assert!(s.undo());
+        assert_eq!(s.steps(), 0);
+        assert_eq!((0..3).map(|i| s.facts(i).unwrap()).collect::<Vec<_>>(), before);
+        assert!(!s.undo());
+    }
+
+    #[test]
+    fn a_session_replays_the_same_from_its_scenario() {
+        let text =
+            "w=restaurant&s=2&r=cook.server&t=cook:make-oats;server:serve-food:table1;cook:make-coffee";
+        let scenario = Scenario::decode(text).unwrap();
+        let (_, a) = Session::replay(&scenario, &POLICIES, "oracle", SamplingOptions::default()).unwrap();
+        let (_, b) = Session::replay(&scenario, &POLICIES, "oracle", SamplingOptions::default()).unwrap();
+        let key = |steps: &[Vec<StepView>]| -> Vec<(String, f64, Vec<String>)> {
+            steps.iter().flatten().map(|v| (v.policy.clone(), v.record.cost, v.record.plan.clone())).collect()
+        };
+        assert_eq!(key(&a), key(&b));
+        assert_eq!(a.len(), 3);
+    }
+
+    #[test]
+    fn a_session_plans_as_a_sequence_does_except_the_open_ended_last_step() {
+        // A sequence plans its last task myopically (nothing follows it); a session never knows
+        // which step is last, so it is compared on the others.
+        let world = World::generate(WorldKind::Restaurant, 5);
+        let present: Vec<String> = world.robot_ids();
+        let tasks = crate::simulate::draw_sequence(&world, &present, 2, 5).unwrap();
+        let mut s =
+            Session::new(world.clone(), present.clone(), &POLICIES, "oracle", SamplingOptions::default())
+                .unwrap();
+        let stepped: Vec<Vec<StepView>> = tasks.iter().map(|t| s.step(t).unwrap()).collect();
+        for (p, name) in POLICIES.iter().enumerate() {
+            let mut policy: Box<dyn Policy> = match *name {
+                "myopic" => Box::new(Myopic),
+                other => {
+                    let objective =
+                        if other == "selfish" { Objective::Selfish } else { Objective::Courteous };
+                    let oracle = OracleEstimator::new(&world).unwrap();
+                    Box::new(Anticipatory::new(objective, Box::new(oracle), SamplingOptions::default()))
+                }
+            };
+            let run = crate::simulate::run_sequence(&world, &present, &tasks, policy.as_mut(), 5).unwrap();
+            for (i, step) in run.steps.iter().enumerate().take(tasks.len() - 1) {
+                let v = &stepped[i][p].record;
+                assert_eq!((v.cost, &v.plan), (step.cost, &step.plan), "{name}, step {}", i + 1);
+            }
+        }
+    }
+
+    #[test]
+    fn unknown_names_are_refused() {
+        let world = World::generate(WorldKind::Restaurant, 2);
+        let robots = vec!["cook".to_string()];
+        let err = |p: &[&str], e: &str| {
+            Session::new(world.clone(), robots.clone(), p, e, SamplingOptions::default())
+                .err()
+                .unwrap()
+                .to_string()
+        };
+        assert!(err(&["greedy"], "oracle").contains("unknown policy `greedy`"));
+        assert!(err(&["courteous"], "psychic").contains("`psychic`"));
+        let mut s = session(&["cook"]);
+        let task = s.world().task("server", "clear-table", &["table1".into()]).unwrap();
+        assert!(s.step(&task).unwrap_err().to_string().contains("`server` is not present"));
+    }
+}

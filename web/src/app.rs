@@ -1,0 +1,196 @@
+//! The page as a Yew component: it owns the [`Model`], draws it ([`crate::view`]), and carries
+//! out the model's [`Effect`]s — requests to the planning engine (in a web worker, or inline in
+//! tests), the URL fragment, downloads, the animation timer.
+
+use crate::engine::{Engine, Request, Response};
+use crate::model::{Effect, Model, Msg};
+use crate::view;
+use gloo::timers::callback::{Interval, Timeout};
+use std::cell::RefCell;
+use std::rc::Rc;
+use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
+use yew::prelude::*;
+
+/// Where the page's plans are made.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EngineKind {
+    /// In a web worker loaded from `worker.js` (the page).
+    Worker,
+    /// On the page's own thread (tests, which have no `worker.js`).
+    Inline,
+}
+
+/// The app's properties.
+#[derive(Debug, Clone, PartialEq, Properties)]
+pub struct AppProps {
+    /// Where plans are made.
+    pub engine: EngineKind,
+    /// The scenario to start from (a URL fragment; empty: the default).
+    #[prop_or_default]
+    pub fragment: String,
+}
+
+enum Backend {
+    Worker {
+        worker: web_sys::Worker,
+        _on_message: Closure<dyn FnMut(web_sys::MessageEvent)>,
+        _on_error: Closure<dyn FnMut(web_sys::ErrorEvent)>,
+    },
+    Inline(Rc<RefCell<Engine>>),
+    /// The worker could not start; every request fails with this.
+    Broken(String),
+}
+
+/// Milliseconds between animation frames.
+const FRAME_MS: u32 = 450;
+
+/// The page.
+pub struct App {
+    model: Model,
+    backend: Backend,
+    timer: Option<Interval>,
+}
+
+fn worker_backend(link: &yew::html::Scope<App>) -> Backend {
+    let worker = match web_sys::Worker::new("worker.js") {
+        Ok(w) => w,
+        Err(e) => return Backend::Broken(format!("the planning worker did not start: {e:?}")),
+    };
+    let l = link.clone();
+    let on_message = Closure::<dyn FnMut(web_sys::MessageEvent)>::new(move |e: web_sys::MessageEvent| {
+        let response = serde_wasm_bindgen::from_value::<Response>(e.data()).unwrap_or_else(|err| {
+            Response::Failed { error: format!("the planning worker sent what the page cannot read: {err}") }
+        });
+        l.send_message(Msg::Engine(response));
+    });
+    let l = link.clone();
+    let on_error = Closure::<dyn FnMut(web_sys::ErrorEvent)>::new(move |e: web_sys::ErrorEvent| {
+        l.send_message(Msg::Engine(Response::Failed {
+            error: format!("the planning worker failed: {} ({}:{})", e.message(), e.filename(), e.lineno()),
+        }));
+    });
+    worker.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
+    worker.set_onerror(Some(on_error.as_ref().unchecked_ref()));
+    Backend::Worker { worker, _on_message: on_message, _on_error: on_error }
+}
+
+impl App {
+    fn send(&self, link: &yew::html::Scope<App>, request: Request) {
+        match &self.backend {
+            Backend::Worker { worker, .. } => {
+                let posted = serde_wasm_bindgen::to_value(&request)
+                    .map_err(|e| e.to_string())
+                    .and_then(|v| worker.post_message(&v).map_err(|e| format!("{e:?}")));
+                if let Err(error) = posted {
+                    link.send_message(Msg::Engine(Response::Failed {
+                        error: format!("the request did not reach the worker: {error}"),
+                    }));
+                }
+            }
+            Backend::Inline(engine) => {
+                // Later, not now: the page draws "planning…" first, as it does with a worker.
+                let (engine, link) = (engine.clone(), link.clone());
+                Timeout::new(0, move || {
+                    engine.borrow_mut().handle(request, &mut |r| link.send_message(Msg::Engine(r)));
+                })
+                .forget();
+            }
+            Backend::Broken(error) => {
+                link.send_message(Msg::Engine(Response::Failed { error: error.clone() }))
+            }
+        }
+    }
+
+    fn apply(&mut self, link: &yew::html::Scope<App>, effects: Vec<Effect>) {
+        for effect in effects {
+            match effect {
+                Effect::Send(request) => self.send(link, request),
+                Effect::SetUrl(text) => set_fragment(&text),
+                Effect::Download { name, text } => {
+                    if let Err(e) = download(&name, &text) {
+                        self.model.notice =
+                            Some(crate::model::Notice::Error(format!("`{name}` was not offered: {e}")));
+                    }
+                }
+                Effect::StartTimer => {
+                    let link = link.clone();
+                    self.timer = Some(Interval::new(FRAME_MS, move || link.send_message(Msg::Tick)));
+                }
+                Effect::StopTimer => self.timer = None,
+            }
+        }
+    }
+}
+
+impl Component for App {
+    type Message = Msg;
+    type Properties = AppProps;
+
+    fn create(ctx: &Context<Self>) -> Self {
+        let backend = match ctx.props().engine {
+            EngineKind::Worker => worker_backend(ctx.link()),
+            EngineKind::Inline => Backend::Inline(Rc::new(RefCell::new(Engine::default()))),
+        };
+        let (model, effects) = Model::from_fragment(&ctx.props().fragment);
+        let mut app = App { model, backend, timer: None };
+        app.apply(ctx.link(), effects);
+        app
+    }
+
+    fn update(&mut self, ctx: &Context<Self>, msg: Self::Message) -> bool {
+        let loaded = matches!(msg, Msg::Engine(Response::Loaded { .. }));
+        let effects = self.model.update(msg);
+        if loaded {
+            // For the end-to-end test's time-to-interactive: the first mark is the page's.
+            if let Some(p) = web_sys::window().and_then(|w| w.performance()) {
+                let _ = p.mark("courtesy-interactive");
+            }
+        }
+        self.apply(ctx.link(), effects);
+        true
+    }
+
+    fn view(&self, ctx: &Context<Self>) -> Html {
+        view::page(&self.model, ctx.link())
+    }
+}
+
+fn set_fragment(text: &str) {
+    let Some(window) = web_sys::window() else { return };
+    if let Ok(history) = window.history() {
+        // A page whose URL cannot change (e.g. a test frame) still works; only the link is stale.
+        let _ = history.replace_state_with_url(&JsValue::NULL, "", Some(&format!("#{text}")));
+    }
+}
+
+fn download(name: &str, text: &str) -> Result<(), String> {
+    let e = |e: JsValue| format!("{e:?}");
+    let document = gloo::utils::document();
+    let parts = js_sys::Array::of1(&JsValue::from_str(text));
+    let options = web_sys::BlobPropertyBag::new();
+    options.set_type("text/plain");
+    let blob = web_sys::Blob::new_with_str_sequence_and_options(&parts, &options).map_err(e)?;
+    let url = web_sys::Url::create_object_url_with_blob(&blob).map_err(e)?;
+    let a: web_sys::HtmlAnchorElement = document.create_element("a").map_err(e)?.unchecked_into();
+    a.set_href(&url);
+    a.set_download(name);
+    a.click();
+    web_sys::Url::revoke_object_url(&url).map_err(e)
+}
+
+/// Starts the page in `<body>`, with the scenario of the URL fragment.
+#[wasm_bindgen]
+pub fn run_app() {
+    console_error_panic_hook_set();
+    let fragment = web_sys::window().and_then(|w| w.location().hash().ok()).unwrap_or_default();
+    let root = gloo::utils::document().get_element_by_id("app").unwrap_or_else(|| gloo::utils::body().into());
+    yew::Renderer::<App>::with_root_and_props(root, AppProps { engine: EngineKind::Worker, fragment })
+        .render();
+}
+
+fn console_error_panic_hook_set() {
+    std::panic::set_hook(Box::new(|info| {
+        web_sys::console::error_1(&JsValue::from_str(&format!("Courtesy panicked: {info}")));
+    }));
+}

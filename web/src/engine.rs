@@ -1,0 +1,230 @@
+//! The planning engine behind the page: a [`Session`] driven by [`Request`] messages, answering
+//! with [`Response`]s. It runs in a web worker (see [`crate::worker`]) so that planning never
+//! freezes the page; it knows nothing of the DOM, so tests drive it directly.
+
+use courtesy_core::session::{StepView, POLICIES};
+use courtesy_core::{edit, SamplingOptions, Scenario, Session, Task};
+use serde::{Deserialize, Serialize};
+
+/// What the page asks of the engine.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum Request {
+    /// Start a session for the scenario (its edited world and robots) and replay its tasks.
+    Load {
+        /// The scenario.
+        scenario: Scenario,
+        /// `oracle` (or `learned`, once models ship).
+        estimator: String,
+    },
+    /// Plan the next task with every policy.
+    Step {
+        /// The task.
+        task: Task,
+    },
+    /// Take back the last step.
+    Undo,
+    /// List the tasks of the robots present that have no plan from the initial state.
+    Check {
+        /// The scenario.
+        scenario: Scenario,
+    },
+    /// The PDDL of `task` from the current state of policy `track`.
+    Export {
+        /// Index into [`POLICIES`].
+        track: usize,
+        /// The task.
+        task: Task,
+    },
+}
+
+/// What the engine answers.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum Response {
+    /// A session is ready, with `steps` tasks replayed.
+    Loaded {
+        /// Tasks replayed.
+        steps: usize,
+    },
+    /// Policy `done` of `of` finished step `step` (1-based).
+    Progress {
+        /// The step.
+        step: usize,
+        /// The policy just finished.
+        policy: String,
+        /// Policies done so far.
+        done: usize,
+        /// Policies in all.
+        of: usize,
+    },
+    /// A step, planned by every policy.
+    Stepped {
+        /// Its task.
+        task: Task,
+        /// One per policy, in the order of [`POLICIES`].
+        views: Vec<StepView>,
+        /// Wall time of the whole step, milliseconds.
+        ms: f64,
+    },
+    /// The last step was taken back; `steps` remain.
+    Undone {
+        /// Steps remaining.
+        steps: usize,
+    },
+    /// The tasks without a plan from the initial state, as `robot: task`.
+    Checked {
+        /// The scenario checked (answers to stale checks are ignored).
+        scenario: String,
+        /// Unsolvable tasks.
+        unsolvable: Vec<String>,
+    },
+    /// Exported PDDL.
+    Exported {
+        /// `domain.pddl`.
+        domain: String,
+        /// `problem.pddl`.
+        problem: String,
+    },
+    /// Something went wrong; the message is for people.
+    Failed {
+        /// What.
+        error: String,
+    },
+}
+
+/// A session and what it takes to answer requests about it.
+#[derive(Default)]
+pub struct Engine {
+    session: Option<Session>,
+}
+
+impl Engine {
+    /// Answers `request`, calling `out` for each response as it is ready (progress first).
+    pub fn handle(&mut self, request: Request, out: &mut dyn FnMut(Response)) {
+        if let Err(error) = self.try_handle(request, out) {
+            out(Response::Failed { error });
+        }
+    }
+
+    fn try_handle(&mut self, request: Request, out: &mut dyn FnMut(Response)) -> Result<(), String> {
+        let text = |e: courtesy_core::CoreError| e.to_string();
+        match request {
+            Request::Load { scenario, estimator } => {
+                self.session = None;
+                let world = scenario.world().map_err(text)?;
+                scenario.check(&world).map_err(text)?;
+                let session = Session::new(
+                    world,
+                    scenario.robots.clone(),
+                    &POLICIES,
+                    &estimator,
+                    SamplingOptions::default(),
+                )
+                .map_err(text)?;
+                self.session = Some(session);
+                for task in &scenario.tasks {
+                    self.step(task, out)?;
+                }
+                out(Response::Loaded { steps: scenario.tasks.len() });
+            }
+            Request::Step { task } => self.step(&task, out)?,
+            Request::Undo => {
+                let session = self.session.as_mut().ok_or("no session is loaded")?;
+                session.undo();
+                out(Response::Undone { steps: session.steps() });
+            }
+            Request::Check { scenario } => {
+                let world = scenario.world().map_err(text)?;
+                let unsolvable = edit::unsolvable_tasks(&world, &scenario.robots).map_err(text)?;
+                let unsolvable = unsolvable.iter().map(|t| format!("{}: {t}", t.robot)).collect();
+                out(Response::Checked { scenario: scenario.encode(), unsolvable });
+            }
+            Request::Export { track, task } => {
+                let session = self.session.as_ref().ok_or("no session is loaded")?;
+                let domain = session.world().kind.domain_text().to_string();
+                let problem = session.problem_text(track, &task).map_err(text)?;
+                out(Response::Exported { domain, problem });
+            }
+        }
+        Ok(())
+    }
+
+    fn step(&mut self, task: &Task, out: &mut dyn FnMut(Response)) -> Result<(), String> {
+        let session = self.session.as_mut().ok_or("no session is loaded")?;
+        let clock = web_time_now();
+        let of = session.policies().len();
+        let step = session.steps() + 1;
+        let mut views = Vec::with_capacity(of);
+        for i in 0..of {
+            let v = session.step_track(i, task).map_err(|e| e.to_string())?;
+            out(Response::Progress { step, policy: v.policy.clone(), done: i + 1, of });
+            views.push(v);
+        }
+        out(Response::Stepped { task: task.clone(), views, ms: web_time_now() - clock });
+        Ok(())
+    }
+}
+
+/// Milliseconds from an arbitrary origin, natively and in a browser or worker.
+fn web_time_now() -> f64 {
+    thread_local! {
+        static ORIGIN: web_time::Instant = web_time::Instant::now();
+    }
+    ORIGIN.with(|o| o.elapsed().as_secs_f64() * 1e3)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use courtesy_core::WorldKind;
+
+    fn run(engine: &mut Engine, request: Request) -> Vec<Response> {
+        let mut got = Vec::new();
+        engine.handle(request, &mut |r| got.push(r));
+        got
+    }
+
+    #[test]
+    fn a_step_reports_progress_per_policy_then_the_plans() {
+        let mut e = Engine::default();
+        let scenario = Scenario::new(WorldKind::Restaurant, 4);
+        let got = run(&mut e, Request::Load { scenario: scenario.clone(), estimator: "oracle".into() });
+        assert_eq!(got, vec![Response::Loaded { steps: 0 }]);
+        let task = Task { robot: "cook".into(), id: "make-oats".into(), args: vec![] };
+        let got = run(&mut e, Request::Step { task });
+        assert_eq!(got.len(), 4);
+        assert!(matches!(&got[0], Response::Progress { policy, done: 1, of: 3, .. } if policy == "myopic"));
+        let Response::Stepped { views, .. } = &got[3] else { panic!("{:?}", got[3]) };
+        assert_eq!(views.len(), 3);
+        assert_eq!(run(&mut e, Request::Undo), vec![Response::Undone { steps: 0 }]);
+    }
+
+    #[test]
+    fn errors_come_back_as_words() {
+        let mut e = Engine::default();
+        assert_eq!(
+            run(&mut e, Request::Undo),
+            vec![Response::Failed { error: "no session is loaded".into() }]
+        );
+        let mut scenario = Scenario::new(WorldKind::Restaurant, 4);
+        scenario.robots = vec!["chef".into()];
+        let got = run(&mut e, Request::Load { scenario, estimator: "oracle".into() });
+        assert!(matches!(&got[0], Response::Failed { error } if error.contains("unknown robot `chef`")));
+        let scenario = Scenario::new(WorldKind::Restaurant, 4);
+        let got = run(&mut e, Request::Load { scenario, estimator: "learned".into() });
+        assert!(
+            matches!(&got[0], Response::Failed { error } if error.contains("`learned` is not available"))
+        );
+    }
+
+    #[test]
+    fn export_gives_the_domain_and_a_problem_from_the_current_state() {
+        let mut e = Engine::default();
+        let scenario = Scenario::new(WorldKind::Home, 1);
+        run(&mut e, Request::Load { scenario, estimator: "oracle".into() });
+        let task = Task { robot: "kitchen".into(), id: "clear-counter".into(), args: vec![] };
+        let got = run(&mut e, Request::Export { track: 2, task });
+        let Response::Exported { domain, problem } = &got[0] else { panic!("{got:?}") };
+        assert!(domain.contains("(define (domain"));
+        assert!(problem.contains("(:goal") && problem.contains("(acting kitchen)"));
+    }
+}

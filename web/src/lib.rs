@@ -1,0 +1,15 @@
+//! The Courtesy web app: a static page where a user builds a kitchen, picks robots and steps
+//! myopic, selfish and courteous plans side by side, seeing why each plan was chosen.
+//!
+//! The page is a Yew component ([`app`]) over a pure [`model`]; planning runs in a web worker
+//! ([`worker`]) through the [`engine`], the same `courtesy-core` the CLI runs. The model and the
+//! engine know nothing of the DOM, so they are tested natively; the component is tested in the
+//! browser with `wasm-bindgen-test`.
+
+pub mod engine;
+pub mod model;
+pub mod scene;
+
+pub mod app;
+mod view;
+pub mod worker;

@@ -1,0 +1,156 @@
+//! The page in a browser (`wasm-pack test --headless --chrome web`): the app mounted with the
+//! engine on the page's thread, driven by DOM events as a user would, checked against
+//! `courtesy-core` run directly in the same wasm.
+
+#![cfg(target_arch = "wasm32")]
+
+use courtesy_core::session::POLICIES;
+use courtesy_core::{SamplingOptions, Scenario, Session, Task, WorldKind};
+use courtesy_web::app::{App, AppProps, EngineKind};
+use gloo_timers::future::TimeoutFuture;
+use wasm_bindgen::JsCast;
+use wasm_bindgen_test::*;
+use web_sys::{
+    Element, HtmlElement, HtmlInputElement, HtmlSelectElement, KeyboardEvent, KeyboardEventInit, MouseEvent,
+    MouseEventInit,
+};
+
+wasm_bindgen_test_configure!(run_in_browser);
+
+fn document() -> web_sys::Document {
+    gloo_utils::document()
+}
+
+/// Mounts the app for `fragment` in a fresh element and waits until it is idle.
+async fn mount(fragment: &str) -> Element {
+    let host = document().create_element("div").unwrap();
+    document().body().unwrap().append_child(&host).unwrap();
+    yew::Renderer::<App>::with_root_and_props(
+        host.clone(),
+        AppProps { engine: EngineKind::Inline, fragment: fragment.into() },
+    )
+    .render();
+    idle(&host, None).await;
+    host
+}
+
+fn root(host: &Element) -> Element {
+    host.query_selector(".courtesy").unwrap().expect("the app rendered")
+}
+
+/// Waits (up to two minutes) for the app to be idle, with `steps` steps if given.
+async fn idle(host: &Element, steps: Option<usize>) {
+    for _ in 0..6000 {
+        TimeoutFuture::new(20).await;
+        let Ok(Some(r)) = host.query_selector(".courtesy") else { continue };
+        let ready = r.get_attribute("data-busy").as_deref() == Some("false");
+        let n: usize = r.get_attribute("data-steps").and_then(|s| s.parse().ok()).unwrap_or(0);
+        if ready && steps.is_none_or(|s| s == n) {
+            return;
+        }
+    }
+    panic!("the app did not settle");
+}
+
+fn find(host: &Element, css: &str) -> Element {
+    host.query_selector(css).unwrap().unwrap_or_else(|| panic!("no `{css}`"))
+}
+
+fn click(host: &Element, css: &str) {
+    find(host, css).unchecked_into::<HtmlElement>().click();
+}
+
+fn mouse(host: &Element, css: &str, kind: &str) {
+    let init = MouseEventInit::new();
+    init.set_bubbles(true);
+    let e = MouseEvent::new_with_mouse_event_init_dict(kind, &init).unwrap();
+    find(host, css).dispatch_event(&e).unwrap();
+}
+
+fn key(host: &Element, css: &str, k: &str) {
+    let init = KeyboardEventInit::new();
+    init.set_bubbles(true);
+    init.set_key(k);
+    let e = KeyboardEvent::new_with_keyboard_event_init_dict("keydown", &init).unwrap();
+    find(host, css).dispatch_event(&e).unwrap();
+}
+
+fn set_select(host: &Element, css: &str, value: &str) {
+    let s: HtmlSelectElement = find(host, css).unchecked_into();
+    s.set_value(value);
+    let init = web_sys::EventInit::new();
+    init.set_bubbles(true);
+    s.dispatch_event(&web_sys::Event::new_with_event_init_dict("change", &init).unwrap()).unwrap();
+}
+
+fn scenario_text(host: &Element) -> String {
+    find(host, "#scenario-text").unchecked_into::<HtmlInputElement>().value()
+}
+
+fn text(host: &Element, css: &str) -> String {
+    find(host, css).text_content().unwrap_or_default()
+}
+
+async fn settle_render() {
+    TimeoutFuture::new(30).await;
+}
+
+#[wasm_bindgen_test]
+async fn the_default_restaurant_is_drawn_with_three_policies() {
+    let host = mount("").await;
+    let fixtures = host.query_selector_all("#map [data-fixture]").unwrap().length();
+    assert!(fixtures >= 8, "{fixtures} fixtures drawn");
+    assert_eq!(host.query_selector_all("#map [data-robot]").unwrap().length(), 3);
+    assert_eq!(host.query_selector_all(".policy").unwrap().length(), 3);
+    assert!(scenario_text(&host).starts_with("w=restaurant&s=1&r=cook.server.cleaner"));
+}
+
+#[wasm_bindgen_test]
+async fn a_fixture_moves_by_keyboard_and_a_bad_edit_is_explained() {
+    let host = mount("w=restaurant&s=2").await;
+    mouse(&host, "[data-fixture=\"counter\"] rect", "mousedown");
+    mouse(&host, "#map", "mouseup");
+    settle_render().await;
+    assert!(text(&host, "#selection").contains("counter"));
+    key(&host, "#map", "ArrowDown");
+    idle(&host, None).await;
+    assert!(scenario_text(&host).contains("e=mvf:counter:"), "{}", scenario_text(&host));
+    mouse(&host, "[data-fixture=\"stove\"] rect", "mousedown");
+    mouse(&host, "#map", "mouseup");
+    settle_render().await;
+    click(&host, "#remove-selected");
+    settle_render().await;
+    let notice = text(&host, "#notice");
+    assert!(notice.contains("stove"), "{notice}");
+    // The app goes on: the stove is still there and the link has one edit.
+    assert!(host.query_selector("[data-fixture=\"stove\"]").unwrap().is_some());
+    assert_eq!(scenario_text(&host).matches("mvf:").count(), 1);
+}
+
+#[wasm_bindgen_test]
+async fn a_step_shows_the_plans_core_makes_and_undo_takes_it_back() {
+    let host = mount("w=restaurant&s=3").await;
+    set_select(&host, "#next-robot", "cook");
+    set_select(&host, "#next-task", "1");
+    settle_render().await;
+    click(&host, "#step");
+    idle(&host, Some(1)).await;
+
+    let world = Scenario::new(WorldKind::Restaurant, 3).world().unwrap();
+    let task: Task = world.responsibilities("cook").unwrap().tasks[1].0.clone();
+    let robots = world.robot_ids();
+    let mut session = Session::new(world, robots, &POLICIES, "oracle", SamplingOptions::default()).unwrap();
+    let views = session.step(&task).unwrap();
+    for (p, v) in POLICIES.iter().zip(&views) {
+        let shown =
+            find(&host, &format!(".policy[data-policy=\"{p}\"] li.step")).get_attribute("data-cost").unwrap();
+        assert_eq!(shown, format!("{:.1}", v.record.cost), "{p}");
+    }
+    assert_eq!(host.query_selector_all("#why tr.chosen").unwrap().length(), 1);
+    assert!(root(&host).get_attribute("data-steps").as_deref() == Some("1"));
+    assert!(scenario_text(&host).contains(&format!("t=cook:{}", task.id)));
+
+    click(&host, "#undo");
+    idle(&host, Some(0)).await;
+    assert!(!scenario_text(&host).contains("t=cook"));
+}

@@ -1,0 +1,90 @@
+//! `cargo xtask dist`: the static site.
+
+use std::fs;
+use std::path::Path;
+use std::process::Command;
+
+/// The Chromium-tested wasm-opt (npm binaryen 132); Debian's is broken for Yew's wasm.
+const WASM_OPT: &str = "/opt/binaryen/node_modules/.bin/wasm-opt";
+
+fn status(cmd: &mut Command) -> Result<(), String> {
+    let shown = format!("{cmd:?}");
+    eprintln!("dist: {shown}");
+    let st = cmd.status().map_err(|e| format!("could not run {shown}: {e}"))?;
+    if st.success() {
+        Ok(())
+    } else {
+        Err(format!("{shown} failed ({st})"))
+    }
+}
+
+/// Gzipped size of `path` in bytes (by the system's gzip, as a static host would send it).
+pub fn gzip_size(path: &Path) -> Result<u64, String> {
+    let out = Command::new("gzip").arg("-9c").arg(path).output().map_err(|e| format!("gzip: {e}"))?;
+    Ok(out.stdout.len() as u64)
+}
+
+/// Builds the page into `dist`: the wasm module (`web` profile), its no-modules JS glue, the
+/// HTML, CSS and worker script. With `COURTESY_WASM_OPT=1` and binaryen 132 installed, the
+/// module is also shrunk by `wasm-opt -Oz` (about two minutes).
+pub fn build(root: &Path, dist: &Path) -> Result<(), String> {
+    status(Command::new(env!("CARGO")).current_dir(root).args([
+        "build",
+        "--package",
+        "courtesy-web",
+        "--lib",
+        "--target",
+        "wasm32-unknown-unknown",
+        "--profile",
+        "web",
+    ]))?;
+    let wasm = root.join("target/wasm32-unknown-unknown/web/courtesy_web.wasm");
+    if dist.exists() {
+        fs::remove_dir_all(dist).map_err(|e| format!("could not clear {}: {e}", dist.display()))?;
+    }
+    let pkg = dist.join("pkg");
+    fs::create_dir_all(&pkg).map_err(|e| format!("could not create {}: {e}", pkg.display()))?;
+    status(
+        Command::new("wasm-bindgen")
+            .arg(&wasm)
+            .args(["--target", "no-modules", "--no-typescript", "--out-dir"])
+            .arg(&pkg),
+    )
+    .map_err(|e| {
+        format!(
+            "{e}\n(wasm-bindgen-cli must match Cargo.lock's wasm-bindgen: bash .ci/install.sh installs it)"
+        )
+    })?;
+    let bg = pkg.join("courtesy_web_bg.wasm");
+    if std::env::var("COURTESY_WASM_OPT").is_ok_and(|v| v == "1") && Path::new(WASM_OPT).exists() {
+        status(
+            Command::new(WASM_OPT)
+                .arg("-Oz")
+                .arg("--enable-bulk-memory")
+                .arg("--enable-nontrapping-float-to-int")
+                .arg(&bg)
+                .arg("-o")
+                .arg(&bg),
+        )?;
+    }
+    for (from, to) in [
+        (root.join("index.html"), dist.join("index.html")),
+        (root.join("web/static/style.css"), dist.join("style.css")),
+        (root.join("web/static/worker.js"), dist.join("worker.js")),
+    ] {
+        fs::copy(&from, &to)
+            .map_err(|e| format!("could not copy {} to {}: {e}", from.display(), to.display()))?;
+    }
+    let js = pkg.join("courtesy_web.js");
+    let (w, j) = (gzip_size(&bg)?, gzip_size(&js)?);
+    let raw = fs::metadata(&bg).map(|m| m.len()).unwrap_or(0);
+    eprintln!(
+        "dist: wrote {} — wasm {:.2} MB ({:.2} MB gzipped), JS {:.1} KB gzipped; wasm + JS gzipped {:.2} MB",
+        dist.display(),
+        raw as f64 / 1e6,
+        w as f64 / 1e6,
+        j as f64 / 1e3,
+        (w + j) as f64 / 1e6
+    );
+    Ok(())
+}

@@ -1,0 +1,411 @@
+//! `cargo xtask e2e`: the page in a real browser. Serves `dist/`, starts ChromeDriver and
+//! headless Chromium, then does what a user does — edits the kitchen by mouse and keyboard,
+//! makes an invalid edit, toggles a robot, steps tasks (chosen, random, "Run N"), hovers a
+//! candidate, undoes, reloads the link — and checks that every cost the page shows is the CLI's
+//! for the same scenario (`courtesy simulate --scenario … --json`). Screenshots and a report
+//! with the measured timings go to the screenshots folder.
+
+use crate::serve;
+use crate::webdriver::Browser;
+use serde_json::{json, Value};
+use std::net::TcpListener;
+use std::path::Path;
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+const STEP_TIMEOUT: Duration = Duration::from_secs(180);
+
+struct Driver(Child);
+
+impl Drop for Driver {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+fn free_port() -> Result<u16, String> {
+    let l = TcpListener::bind(("127.0.0.1", 0)).map_err(|e| e.to_string())?;
+    Ok(l.local_addr().map_err(|e| e.to_string())?.port())
+}
+
+fn which(name: &str) -> Option<String> {
+    let out = Command::new("sh").arg("-c").arg(format!("command -v {name}")).output().ok()?;
+    let p = String::from_utf8_lossy(&out.stdout).trim().to_string();
+    (!p.is_empty()).then_some(p)
+}
+
+fn start_driver() -> Result<(Driver, u16), String> {
+    let exe = which("chromedriver").ok_or("chromedriver is not installed: run `bash .ci/install.sh`")?;
+    let port = free_port()?;
+    let child = Command::new(exe)
+        .arg(format!("--port={port}"))
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .map_err(|e| format!("could not start chromedriver: {e}"))?;
+    let driver = Driver(child);
+    let start = Instant::now();
+    while std::net::TcpStream::connect(("127.0.0.1", port)).is_err() {
+        if start.elapsed() > Duration::from_secs(20) {
+            return Err("chromedriver did not start listening within 20 s".into());
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    Ok((driver, port))
+}
+
+const READY: &str =
+    "const m = document.querySelector('.courtesy'); return !!m && m.dataset.busy === 'false';";
+const SET_VALUE: &str = "const e = document.querySelector(arguments[0]); if (!e) return false; \
+    e.value = arguments[1]; e.dispatchEvent(new Event('change', { bubbles: true })); return true;";
+const TIMES: &str = "const steps = p => [...document.querySelectorAll(`.policy[data-policy=${p}] li.step`)] \
+    .sort((a, b) => a.dataset.step - b.dataset.step); \
+    return { courteous: steps('courteous').map(l => Number(l.dataset.ms)), step: steps('courteous').map(l => Number(l.dataset.stepMs)) };";
+const COSTS: &str = "return [...document.querySelectorAll('.policy')].map(p => ({ policy: p.dataset.policy, \
+    total: Number(p.querySelector('.total span').dataset.cost), \
+    steps: [...p.querySelectorAll('li.step')].map(l => [Number(l.dataset.step), Number(l.dataset.cost)]) }));";
+
+fn hash(b: &Browser) -> Result<String, String> {
+    Ok(b.eval("return decodeURIComponent(location.hash.slice(1));", json!([]))?
+        .as_str()
+        .unwrap_or("")
+        .to_string())
+}
+
+fn text(b: &Browser, css: &str) -> Result<String, String> {
+    let v = b.eval(
+        "const e = document.querySelector(arguments[0]); return e ? e.textContent : null;",
+        json!([css]),
+    )?;
+    v.as_str().map(str::to_string).ok_or_else(|| format!("no `{css}` on the page"))
+}
+
+/// Waits until the text of `css` contains `needle`; returns the text.
+fn wait_text(b: &Browser, css: &str, needle: &str) -> Result<String, String> {
+    let script =
+        "const e = document.querySelector(arguments[0]); return !!e && e.textContent.includes(arguments[1]);";
+    let start = Instant::now();
+    loop {
+        if b.eval(script, json!([css, needle]))? == json!(true) {
+            return text(b, css);
+        }
+        if start.elapsed() > Duration::from_secs(20) {
+            let now = text(b, css).unwrap_or_else(|e| e);
+            return Err(format!("`{css}` never said `{needle}`; it says `{now}`"));
+        }
+        std::thread::sleep(Duration::from_millis(40));
+    }
+}
+
+fn check(cond: bool, what: impl Into<String>) -> Result<(), String> {
+    if cond {
+        Ok(())
+    } else {
+        Err(what.into())
+    }
+}
+
+/// Waits for the page to be idle with `n` steps shown; returns (step ms, courteous ms) shown.
+fn wait_steps(b: &Browser, n: u64) -> Result<(f64, f64), String> {
+    let script = format!("return (() => {{ {READY} }})() && Number(document.querySelector('.courtesy').dataset.steps) === {n};");
+    b.wait_for(&format!("{n} steps"), &script, STEP_TIMEOUT)?;
+    let v = b.eval(
+        "const e = document.getElementById('step-ms'); return e ? [Number(e.dataset.ms), Number(e.dataset.courteousMs)] : null;",
+        json!([]),
+    )?;
+    Ok((v[0].as_f64().unwrap_or(f64::NAN), v[1].as_f64().unwrap_or(f64::NAN)))
+}
+
+fn wait_ready(b: &Browser) -> Result<(), String> {
+    b.wait_for("the page to be idle", READY, STEP_TIMEOUT).map(|_| ())
+}
+
+/// The CLI's `simulate --scenario … --json` answer.
+fn cli_json(root: &Path, scenario: &str) -> Result<Value, String> {
+    let out = Command::new(env!("CARGO"))
+        .current_dir(root)
+        .args(["run", "--quiet", "--package", "courtesy", "--", "simulate", "--scenario", scenario, "--json"])
+        .output()
+        .map_err(|e| format!("could not run the CLI: {e}"))?;
+    check(
+        out.status.success(),
+        format!("the CLI failed on `{scenario}`: {}", String::from_utf8_lossy(&out.stderr)),
+    )?;
+    serde_json::from_slice(&out.stdout).map_err(|e| format!("the CLI's JSON: {e}"))
+}
+
+/// The CLI's per-step costs for `scenario`, one list per policy.
+fn cli_costs(root: &Path, scenario: &str) -> Result<Vec<Vec<f64>>, String> {
+    cli_times(root, scenario).map(|(c, _)| c)
+}
+
+/// The CLI's per-step costs (one list per policy) and its courteous planning times.
+fn cli_times(root: &Path, scenario: &str) -> Result<(Vec<Vec<f64>>, Vec<f64>), String> {
+    let v = cli_json(root, scenario)?;
+    let steps = v["steps"].as_array().ok_or("the CLI's JSON has no steps")?;
+    let costs =
+        (0..3).map(|p| steps.iter().map(|s| s[p]["cost"].as_f64().unwrap_or(f64::NAN)).collect()).collect();
+    let ms = steps.iter().map(|s| s[2]["planner_ms"].as_f64().unwrap_or(f64::NAN)).collect();
+    Ok((costs, ms))
+}
+
+fn median(v: &[f64]) -> f64 {
+    let mut s = v.to_vec();
+    s.sort_by(f64::total_cmp);
+    s.get(s.len() / 2).copied().unwrap_or(f64::NAN)
+}
+
+fn max(v: &[f64]) -> f64 {
+    v.iter().copied().fold(f64::NAN, f64::max)
+}
+
+/// The page's per-step costs, one list per policy in step order, and its totals.
+fn page_costs(b: &Browser) -> Result<(Vec<Vec<f64>>, Vec<f64>), String> {
+    let v = b.eval(COSTS, json!([]))?;
+    let cols = v.as_array().ok_or("no policy columns")?;
+    check(cols.len() == 3, format!("{} policy columns, not 3", cols.len()))?;
+    let mut per = Vec::new();
+    let mut totals = Vec::new();
+    for c in cols {
+        let mut steps: Vec<(u64, f64)> = c["steps"]
+            .as_array()
+            .map(|s| {
+                s.iter().map(|x| (x[0].as_u64().unwrap_or(0), x[1].as_f64().unwrap_or(f64::NAN))).collect()
+            })
+            .unwrap_or_default();
+        steps.sort_by_key(|s| s.0);
+        per.push(steps.into_iter().map(|s| s.1).collect());
+        totals.push(c["total"].as_f64().unwrap_or(f64::NAN));
+    }
+    Ok((per, totals))
+}
+
+fn same_costs(page: &[Vec<f64>], cli: &[Vec<f64>]) -> Result<(), String> {
+    for (p, (a, b)) in page.iter().zip(cli).enumerate() {
+        check(
+            a.len() == b.len(),
+            format!("policy {p}: the page shows {} steps, the CLI planned {}", a.len(), b.len()),
+        )?;
+        for (i, (x, y)) in a.iter().zip(b).enumerate() {
+            // The page shows tenths of a second.
+            check((x - y).abs() < 0.051, format!("policy {p}, step {}: page {x} s, CLI {y} s", i + 1))?;
+        }
+    }
+    Ok(())
+}
+
+fn save(shots: &Path, name: &str, png: Vec<u8>) -> Result<(), String> {
+    std::fs::create_dir_all(shots).map_err(|e| e.to_string())?;
+    let p = shots.join(name);
+    std::fs::write(&p, png).map_err(|e| format!("{}: {e}", p.display()))?;
+    eprintln!("e2e: saved {}", p.display());
+    Ok(())
+}
+
+/// Runs the scenario; prints and saves the report.
+pub fn run(root: &Path, dist: &Path, shots: &Path) -> Result<(), String> {
+    let chromium = which("chromium")
+        .or_else(|| which("chromium-browser"))
+        .ok_or("chromium is not installed: run `bash .ci/install.sh`")?;
+    // The CLI first, so that its build does not count against the page's timings.
+    eprintln!("e2e: building the CLI");
+    cli_costs(root, "w=restaurant&s=1&r=cook")?;
+    let port = serve::start(dist, 0)?;
+    let base = format!("http://127.0.0.1:{port}/");
+    let (_driver, dport) = start_driver()?;
+    let b = Browser::open(dport, &chromium, 1400, 1300)?;
+    let result = scenario(root, &b, &base, shots);
+    b.close();
+    let report = result?;
+    let text = serde_json::to_string_pretty(&report).expect("json");
+    println!("{text}");
+    std::fs::create_dir_all(shots).map_err(|e| e.to_string())?;
+    std::fs::write(shots.join("report.json"), text + "\n").map_err(|e| e.to_string())?;
+    eprintln!("e2e: passed");
+    Ok(())
+}
+
+fn scenario(root: &Path, b: &Browser, base: &str, shots: &Path) -> Result<Value, String> {
+    // Load: the default restaurant with all three robots.
+    let clock = Instant::now();
+    b.goto(base)?;
+    wait_ready(b)?;
+    let seen_ms = clock.elapsed().as_secs_f64() * 1e3;
+    let interactive = b.eval(
+        "const m = performance.getEntriesByName('courtesy-interactive')[0]; return m ? m.startTime : null;",
+        json!([]),
+    )?;
+    let interactive_ms = interactive.as_f64().ok_or("the page never marked itself interactive")?;
+    eprintln!("e2e: interactive after {interactive_ms:.0} ms (seen by the driver after {seen_ms:.0} ms)");
+    let fixtures = b.eval("return document.querySelectorAll('#map [data-fixture]').length;", json!([]))?;
+    check(fixtures.as_u64().unwrap_or(0) >= 8, format!("the map shows {fixtures} fixtures"))?;
+
+    // Keyboard: select a fixture by clicking, move it with the arrow keys.
+    b.click("[data-fixture=\"counter\"] rect")?;
+    wait_text(b, "#selection", "counter")?;
+    b.keys("#map", "\u{E014}\u{E014}")?; // → →
+    wait_ready(b)?;
+    let h = hash(b)?;
+    check(
+        h.matches("mvf:counter:").count() == 2,
+        format!("two arrow keys did not move the counter twice: #{h}"),
+    )?;
+
+    // Mouse: drag the counter a little further in.
+    let id = b.find("[data-fixture=\"counter\"] rect")?;
+    drag(b, &id, 30, 10)?;
+    wait_ready(b)?;
+    let edits = hash(b)?.matches("mvf:counter:").count();
+    let said = text(b, "#notice").unwrap_or_default();
+    check(
+        edits == 3,
+        format!("the drag did not move the counter ({edits} moves in the link; notice: `{said}`)"),
+    )?;
+
+    // An object's state: select the first one on the map, mark it dirty (or clean).
+    b.click("#map [data-object]")?;
+    wait_text(b, "#selection", "a ")?;
+    b.click("#selection input[type=checkbox]")?;
+    wait_ready(b)?;
+    check(hash(b)?.contains("set:"), "ticking a state did not change the object")?;
+
+    // An invalid edit is explained in place, and the page goes on.
+    b.click("[data-fixture=\"stove\"] rect")?;
+    wait_text(b, "#selection", "stove")?;
+    b.click("#remove-selected")?;
+    wait_text(b, "#notice", "stove")?;
+    b.click("#notice .dismiss")?;
+
+    // Robots: any subset; back to all three.
+    b.click("#robot-cleaner")?;
+    wait_ready(b)?;
+    check(hash(b)?.contains("r=cook.server&"), "unticking the cleaner did not remove it")?;
+    b.click("#robot-cleaner")?;
+    wait_ready(b)?;
+    let scenario_before = hash(b)?;
+
+    // Steps: a chosen task, two random ones, then "Run 2".
+    let mut timings = Vec::new();
+    b.eval(SET_VALUE, json!(["#next-robot", "server"]))?;
+    b.eval(SET_VALUE, json!(["#next-task", "3"]))?;
+    b.click("#step")?;
+    timings.push(wait_steps(b, 1)?);
+    b.click("#step-random")?;
+    timings.push(wait_steps(b, 2)?);
+    b.click("#step-random")?;
+    timings.push(wait_steps(b, 3)?);
+    b.eval(SET_VALUE, json!(["#run-count", "2"]))?;
+    b.click("#run-n")?;
+    timings.push(wait_steps(b, 5)?);
+    eprintln!("e2e: step ms (whole step, courteous): {timings:?}");
+
+    // Every cost shown is the CLI's for the scenario in the link.
+    let link = hash(b)?;
+    check(
+        link.starts_with(&scenario_before) && link.matches(';').count() >= 4,
+        format!("the link lost its tasks: #{link}"),
+    )?;
+    let (page, totals) = page_costs(b)?;
+    let cli = cli_costs(root, &link)?;
+    same_costs(&page, &cli)?;
+    for (p, t) in totals.iter().enumerate() {
+        let sum: f64 = cli[p].iter().sum();
+        check((t - sum).abs() < 0.051, format!("policy {p}: total shown {t}, CLI {sum:.1}"))?;
+    }
+    save(shots, "screenshot.png", b.screenshot()?)?;
+
+    // "Why this plan": hovering a candidate shows its terminal state on the map.
+    let rows = b.eval("return document.querySelectorAll('#why tr[data-candidate]').length;", json!([]))?;
+    check(rows.as_u64().unwrap_or(0) >= 1, "no courteous candidates in \"why this plan\"")?;
+    let chosen = b.eval("return document.querySelectorAll('#why tr.chosen').length;", json!([]))?;
+    check(chosen == json!(1), format!("{chosen} candidates marked chosen"))?;
+    let row = b.find("#why tr[data-candidate=\"0\"]")?;
+    hover(b, &row)?;
+    wait_text(b, "#map-caption", "candidate 1")?;
+    b.eval("document.getElementById('why').scrollIntoView(); return true;", json!([]))?;
+    save(shots, "screenshot-why.png", b.screenshot()?)?;
+
+    // Undo, then the link replays in a fresh page.
+    b.click("#undo")?;
+    wait_steps(b, 4)?;
+    let link4 = hash(b)?;
+    b.goto(&format!("{base}#{link4}"))?;
+    b.eval("location.reload(); return true;", json!([]))?;
+    wait_steps(b, 4)?;
+    let (replayed, _) = page_costs(b)?;
+    let cli4: Vec<Vec<f64>> = cli.iter().map(|c| c[..4].to_vec()).collect();
+    same_costs(&replayed, &cli4)?;
+
+    // A link that does not read is explained and the default loaded.
+    b.goto(&format!("{base}#w=castle&s=1"))?;
+    b.eval("location.reload(); return true;", json!([]))?;
+    wait_ready(b)?;
+    wait_text(b, "#notice", "not loaded")?;
+
+    // Timing: ten random steps of the default restaurant, three robots, against the CLI's
+    // native planner on the same scenario in this same run.
+    b.click("#notice .dismiss")?;
+    b.eval(SET_VALUE, json!(["#run-count", "10"]))?;
+    b.click("#run-n")?;
+    wait_steps(b, 10)?;
+    let timed = b.eval(TIMES, json!([]))?;
+    let timed_link = hash(b)?;
+    let native = cli_times(root, &timed_link)?;
+    let (page10, _) = page_costs(b)?;
+    same_costs(&page10, &native.0)?;
+    let wasm_courteous: Vec<f64> = timed["courteous"]
+        .as_array()
+        .map(|a| a.iter().filter_map(Value::as_f64).collect())
+        .unwrap_or_default();
+    let wasm_step: Vec<f64> =
+        timed["step"].as_array().map(|a| a.iter().filter_map(Value::as_f64).collect()).unwrap_or_default();
+    let native_courteous = &native.1;
+    let sum = |v: &[f64]| v.iter().sum::<f64>();
+    let ratio = sum(&wasm_courteous) / sum(native_courteous).max(1e-9);
+    eprintln!(
+        "e2e: 10 steps of the default restaurant: courteous in Chromium median {:.0} ms, max {:.0} ms (native median {:.0} ms; Chromium/native time {ratio:.2}); whole step median {:.0} ms, max {:.0} ms",
+        median(&wasm_courteous), max(&wasm_courteous), median(native_courteous), median(&wasm_step), max(&wasm_step)
+    );
+
+    Ok(json!({
+        "timed_scenario": timed_link,
+        "courteous_ms_chromium": wasm_courteous,
+        "courteous_ms_native": native_courteous,
+        "step_ms_chromium": wasm_step,
+        "chromium_over_native_courteous_time": ratio,
+        "interactive_ms": interactive_ms,
+        "driver_saw_ready_ms": seen_ms,
+        "steps": timings.iter().map(|(s, c)| json!({ "step_ms": s, "courteous_ms": c })).collect::<Vec<_>>(),
+        "scenario": link,
+        "totals": totals,
+    }))
+}
+
+fn pointer(b: &Browser, actions: Value) -> Result<(), String> {
+    let body = json!({ "actions": [{ "type": "pointer", "id": "mouse", "parameters": { "pointerType": "mouse" }, "actions": actions }] });
+    b.actions(body)
+}
+
+fn origin(id: &str) -> Value {
+    json!({ "element-6066-11e4-a52e-4f735466cecf": id })
+}
+
+/// Drags element `id` by (dx, dy) CSS pixels.
+fn drag(b: &Browser, id: &str, dx: i64, dy: i64) -> Result<(), String> {
+    pointer(
+        b,
+        json!([
+            { "type": "pointerMove", "origin": origin(id), "x": 0, "y": 0, "duration": 0 },
+            { "type": "pointerDown", "button": 0 },
+            { "type": "pointerMove", "origin": "pointer", "x": dx / 2, "y": dy / 2, "duration": 100 },
+            { "type": "pointerMove", "origin": "pointer", "x": dx - dx / 2, "y": dy - dy / 2, "duration": 100 },
+            { "type": "pointerUp", "button": 0 }
+        ]),
+    )
+}
+
+/// Moves the pointer over element `id`.
+fn hover(b: &Browser, id: &str) -> Result<(), String> {
+    pointer(b, json!([{ "type": "pointerMove", "origin": origin(id), "x": 0, "y": 0, "duration": 0 }]))
+}
