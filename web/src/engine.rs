@@ -195,6 +195,13 @@ mod tests {
         assert!(matches!(&got[0], Response::Progress { policy, done: 1, of: 3, .. } if policy == "myopic"));
         let Response::Stepped { views, .. } = &got[3] else { panic!("{:?}", got[3]) };
         assert_eq!(views.len(), 3);
+        // What crosses to the page reads back as it was sent (the candidates' raw states stay
+        // behind: the page gets them described as facts).
+        for r in &got {
+            let sent = serde_json::to_value(r).unwrap();
+            let back: Response = serde_json::from_value(sent.clone()).unwrap();
+            assert_eq!(serde_json::to_value(&back).unwrap(), sent);
+        }
         assert_eq!(run(&mut e, Request::Undo), vec![Response::Undone { steps: 0 }]);
     }
 

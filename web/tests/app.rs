@@ -154,3 +154,26 @@ async fn a_step_shows_the_plans_core_makes_and_undo_takes_it_back() {
     idle(&host, Some(0)).await;
     assert!(!scenario_text(&host).contains("t=cook"));
 }
+
+#[wasm_bindgen_test]
+async fn the_home_steps_at_random_and_the_last_plan_plays_on_the_map() {
+    let host = mount("w=home&s=4").await;
+    assert_eq!(host.query_selector_all("#map [data-robot]").unwrap().length(), 2);
+    click(&host, "#step-random");
+    idle(&host, Some(1)).await;
+    let before = text(&host, "#map-caption");
+    assert!(before.contains("after step 1"), "{before}");
+    click(&host, "#play");
+    settle_render().await;
+    assert!(text(&host, "#map-caption").contains("before the plan"), "{}", text(&host, "#map-caption"));
+    // The animation ends by itself (one frame per action, then the world after the step).
+    let actions =
+        host.query_selector_all(".policy[data-policy=\"courteous\"] li.step ol.plan li").unwrap().length();
+    for _ in 0..(actions + 5) * 30 {
+        TimeoutFuture::new(20).await;
+        if text(&host, "#map-caption").contains("after step 1") {
+            return;
+        }
+    }
+    panic!("the animation did not end: {}", text(&host, "#map-caption"));
+}

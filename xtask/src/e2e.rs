@@ -55,8 +55,10 @@ fn start_driver() -> Result<(Driver, u16), String> {
     Ok((driver, port))
 }
 
-const READY: &str =
-    "const m = document.querySelector('.courtesy'); return !!m && m.dataset.busy === 'false';";
+/// Idle, and drawn from the latest model: the scenario the page shows is the one in the URL
+/// (the URL changes in the same update as "busy"; the page is drawn a moment later).
+const READY: &str = "const m = document.querySelector('.courtesy'); const t = document.getElementById('scenario-text'); \
+    return !!m && !!t && m.dataset.busy === 'false' && t.value === decodeURIComponent(location.hash.slice(1));";
 const SET_VALUE: &str = "const e = document.querySelector(arguments[0]); if (!e) return false; \
     e.value = arguments[1]; e.dispatchEvent(new Event('change', { bubbles: true })); return true;";
 const TIMES: &str = "const steps = p => [...document.querySelectorAll(`.policy[data-policy=${p}] li.step`)] \
@@ -109,7 +111,13 @@ fn check(cond: bool, what: impl Into<String>) -> Result<(), String> {
 /// Waits for the page to be idle with `n` steps shown; returns (step ms, courteous ms) shown.
 fn wait_steps(b: &Browser, n: u64) -> Result<(f64, f64), String> {
     let script = format!("return (() => {{ {READY} }})() && Number(document.querySelector('.courtesy').dataset.steps) === {n};");
-    b.wait_for(&format!("{n} steps"), &script, STEP_TIMEOUT)?;
+    b.wait_for(&format!("{n} steps"), &script, STEP_TIMEOUT).map_err(|e| {
+        let notice = text(b, "#notice").unwrap_or_default();
+        let shown = b
+            .eval("return document.querySelector('.courtesy').dataset.steps;", json!([]))
+            .unwrap_or_default();
+        format!("{e} (the page shows {shown} steps; notice: `{notice}`)")
+    })?;
     let v = b.eval(
         "const e = document.getElementById('step-ms'); return e ? [Number(e.dataset.ms), Number(e.dataset.courteousMs)] : null;",
         json!([]),

@@ -37,7 +37,7 @@ pub struct StepRecord {
     /// Time the policy took, in milliseconds.
     pub planner_ms: f64,
     /// The candidate plans the policy weighed and how it scored them (anticipatory policies).
-    #[serde(skip_serializing_if = "Vec::is_empty")]
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub candidates: Vec<ScoredCandidate>,
 }
 
@@ -60,7 +60,7 @@ pub struct SequenceResult {
     pub steps: Vec<StepRecord>,
     /// What a helper without tasks did between tasks (`step` = tasks done before it); not
     /// counted in `total_cost`.
-    #[serde(skip_serializing_if = "Vec::is_empty")]
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub interludes: Vec<StepRecord>,
 }
 
