@@ -7,6 +7,7 @@
 
 mod bench_cmd;
 mod bench_planner;
+mod datagen_cmd;
 mod load;
 mod plan_cmd;
 mod plot;
@@ -49,6 +50,9 @@ enum Command {
     /// The paper's experiments: myopic vs selfish vs courteous planning on the same sequences
     /// (Table II with --table2, the home with --world home), or the proactive helper.
     Bench(bench_cmd::BenchArgs),
+    /// Training data for a robot's learned estimator: scene graphs of states labelled with the
+    /// oracle's anticipatory cost, as safetensors.
+    Datagen(datagen_cmd::DatagenArgs),
 }
 
 /// Search options shared by commands that plan.
@@ -99,6 +103,7 @@ fn main() -> ExitCode {
         Command::World(a) => world_cmd::run(a),
         Command::Simulate(a) => simulate_cmd::run(a),
         Command::Bench(a) => bench_cmd::run(a),
+        Command::Datagen(a) => datagen_cmd::run(a),
     };
     match result {
         Ok((out, code)) => {

@@ -363,3 +363,76 @@ fn simulate_courteous_explains_its_choices() {
     assert_eq!(code, 1);
     assert!(stderr.contains("unknown policy `polite`"), "{stderr}");
 }
+
+#[test]
+fn datagen_writes_labelled_graphs_resumes_and_refuses_bad_settings() {
+    let dir = std::env::temp_dir().join(format!("courtesy-datagen-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("cook.safetensors");
+    let o = out.to_str().unwrap();
+    let args = [
+        "datagen",
+        "--world",
+        "restaurant",
+        "--robot",
+        "cook",
+        "--states",
+        "5",
+        "--seed",
+        "3",
+        "--states-per-world",
+        "2",
+        "--chunk",
+        "2",
+        "--out",
+        o,
+    ];
+    let (code, stdout, stderr) = run(&args);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("5 states of 3 worlds, robot cook"), "{stdout}");
+    let (info, samples) = courtesy_core::dataset::decode(&std::fs::read(&out).unwrap()).unwrap();
+    assert_eq!((info.robot.as_str(), info.seed, samples.len()), ("cook", 3, 5));
+    assert_eq!(samples.iter().map(|s| s.world_seed).collect::<Vec<_>>(), vec![3, 3, 4, 4, 5]);
+    // Chunk by chunk, or all at once: the same file.
+    let first = std::fs::read(&out).unwrap();
+    let (code, _, stderr) = run(&[&args[..11], &["--chunk", "5", "--out", o]].concat());
+    assert_eq!(code, 0, "{stderr}");
+    assert_eq!(std::fs::read(&out).unwrap(), first);
+    // An interrupted run carries on from its finished chunks (here a planted one, to see it
+    // is kept rather than made again).
+    let planted = dir.join("planted.safetensors");
+    let (code, _, _) = run(&[
+        "datagen",
+        "--world",
+        "restaurant",
+        "--robot",
+        "cook",
+        "--states",
+        "2",
+        "--seed",
+        "9",
+        "--out",
+        planted.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0);
+    let parts = dir.join("cook.safetensors.parts");
+    std::fs::create_dir_all(&parts).unwrap();
+    std::fs::write(parts.join("settings"), "restaurant cook 3 2 2").unwrap();
+    std::fs::copy(&planted, parts.join("chunk-00000.safetensors")).unwrap();
+    let (code, _, stderr) = run(&args);
+    assert_eq!(code, 0, "{stderr}");
+    let (_, resumed) = courtesy_core::dataset::decode(&std::fs::read(&out).unwrap()).unwrap();
+    assert_eq!(resumed.iter().map(|s| s.world_seed).collect::<Vec<_>>(), vec![9, 9, 4, 4, 5]);
+    assert!(!parts.exists(), "the parts are cleared once joined");
+    // A parts folder of another run is not mixed in.
+    std::fs::create_dir_all(&parts).unwrap();
+    std::fs::write(parts.join("settings"), "home living 1 20 200").unwrap();
+    let (code, _, stderr) = run(&args);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("holds chunks of another run"), "{stderr}");
+    let (code, _, stderr) =
+        run(&["datagen", "--world", "restaurant", "--robot", "chef", "--states", "1", "--out", o]);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("unknown robot `chef`"), "{stderr}");
+    std::fs::remove_dir_all(&dir).ok();
+}

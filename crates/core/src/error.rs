@@ -53,6 +53,9 @@ pub enum CoreError {
         /// What was expected.
         reason: String,
     },
+    /// A feature schema that does not read, or a world it cannot describe.
+    #[error("scene-graph schema: {0}")]
+    Schema(String),
     /// A policy name that does not exist.
     #[error("unknown policy `{0}`: expected myopic, selfish or courteous")]
     UnknownPolicy(String),

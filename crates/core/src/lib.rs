@@ -18,6 +18,7 @@
 //! seeds passed in.
 
 pub mod anticipatory;
+pub mod dataset;
 pub mod edit;
 pub mod error;
 pub mod estimate;
@@ -30,6 +31,7 @@ pub mod proactive;
 pub mod restaurant;
 pub mod sampling;
 pub mod scenario;
+pub mod scene_graph;
 pub mod session;
 pub mod simulate;
 pub mod svg;

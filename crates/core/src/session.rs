@@ -121,6 +121,11 @@ impl Session {
         self.tracks.iter().map(|t| t.policy.name()).collect()
     }
 
+    /// The current state of policy `track`'s world.
+    pub fn state(&self, track: usize) -> &State {
+        self.tracks[track].states.last().expect("a track has a state")
+    }
+
     /// The current true facts in the world of policy `track`.
     pub fn facts(&self, track: usize) -> Result<Vec<String>, CoreError> {
         self.world.describe(self.tracks[track].states.last().expect("a track has a state"))

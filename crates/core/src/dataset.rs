@@ -1,0 +1,344 @@
+//! Training data for the learned estimators: scene graphs of states labelled with the oracle's
+//! anticipatory cost `V_ap^r(s)`, and the file format the trainer reads.
+//!
+//! **Sampling** ([`sample`]). Sample `i` of a run with seed `S` lives in the world of seed
+//! `S + i / states_per_world`, so a split by world seed keeps test worlds out of training. Its
+//! state is drawn the way the planner meets states: the world's objects randomly re-placed and
+//! re-dirtied (through [`crate::edit`], so only legal placements), a random subset of the robots
+//! present (always the labelled one), then a random number of tasks of the present robots
+//! planned myopically from there. Everything depends only on (seed, i).
+//!
+//! **Format** ([`encode`] / [`decode`]): [safetensors](https://huggingface.co/docs/safetensors)
+//! — an 8-byte little-endian header length, a JSON header, raw little-endian tensors — so that
+//! Python reads it with `safetensors.numpy.load_file` (or 20 lines of numpy). Tensors, for `G`
+//! graphs of `N` nodes in all with `F` features and `E` edges:
+//!
+//! | name | dtype | shape | meaning |
+//! |---|---|---|---|
+//! | `features` | F32 | [N, F] | node features, graphs one after another |
+//! | `node_offsets` | I64 | [G + 1] | graph g's nodes are rows `node_offsets[g]..node_offsets[g+1]` |
+//! | `edges` | I64 | [E, 2] | undirected edges, node indices local to their graph |
+//! | `edge_offsets` | I64 | [G + 1] | graph g's edges are rows `edge_offsets[g]..edge_offsets[g+1]` |
+//! | `labels` | F32 | [G] | `V_ap^r(s)` in seconds |
+//! | `world_seeds` | I64 | [G] | the world each state is from (split by this) |
+//!
+//! The header's `__metadata__` holds `format` (`courtesy-scene-graphs/1`), `schema_version`,
+//! `features` (comma-separated names), `world`, `robot`, `seed`.
+
+use crate::edit::{self, Edit};
+use crate::error::CoreError;
+use crate::estimate::{Estimator, OracleEstimator};
+use crate::gen::rng;
+use crate::scene_graph::{scene_graph, FeatureSchema};
+use crate::session::Session;
+use crate::world::{World, WorldKind};
+use crate::SamplingOptions;
+use rand::Rng;
+use std::collections::BTreeMap;
+
+/// The format's name in the file's metadata.
+pub const FORMAT: &str = "courtesy-scene-graphs/1";
+
+/// States drawn from each world by default.
+pub const STATES_PER_WORLD: usize = 20;
+
+/// Most tasks planned after re-placing (0 to this many, uniformly).
+const MAX_TASKS: usize = 8;
+
+/// One labelled state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sample {
+    /// The world's seed.
+    pub world_seed: u64,
+    /// Node features, row-major (nodes × schema width).
+    pub features: Vec<f32>,
+    /// Undirected edges between node indices.
+    pub edges: Vec<(usize, usize)>,
+    /// `V_ap^r(s)` in seconds.
+    pub label: f32,
+}
+
+/// What a data set is of.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DatasetInfo {
+    /// The world kind.
+    pub kind: WorldKind,
+    /// The robot whose anticipatory cost labels the states.
+    pub robot: String,
+    /// The run's seed.
+    pub seed: u64,
+}
+
+/// The labelled state `index` of the run (`kind`, `robot`, `seed`), from the world of seed
+/// `seed + index / per_world`.
+pub fn sample(
+    kind: WorldKind,
+    robot: &str,
+    seed: u64,
+    index: usize,
+    per_world: usize,
+) -> Result<Sample, CoreError> {
+    let world_seed = seed.wrapping_add((index / per_world.max(1)) as u64);
+    let base = World::generate(kind, world_seed);
+    base.robot(robot)?;
+    let r = &mut rng(seed ^ 0x5eed_da7a, index as u64);
+    let world = scramble(&base, r);
+    let mut present: Vec<String> =
+        world.robot_ids().into_iter().filter(|id| id == robot || r.random_bool(0.5)).collect();
+    if present.is_empty() {
+        present.push(robot.to_string());
+    }
+    let mut session =
+        Session::new(world.clone(), present.clone(), &["myopic"], "oracle", SamplingOptions::default())?;
+    for _ in 0..r.random_range(0..=MAX_TASKS) {
+        let who = &present[r.random_range(0..present.len())];
+        let task = world.responsibilities(who)?.draw(r.random::<f64>()).clone();
+        session.step_track(0, &task)?;
+    }
+    let state = session.state(0).clone();
+    let label = OracleEstimator::new(&world)?
+        .anticipatory_costs(std::slice::from_ref(&state), &[robot.to_string()])?[0][0];
+    let graph = scene_graph(&world, &state, FeatureSchema::shipped())?;
+    // The estimators work in tenths of a second, as the domains do; the file holds seconds.
+    Ok(Sample {
+        world_seed,
+        features: graph.feature_matrix(),
+        edges: graph.edge_list(),
+        label: (label / 10.0) as f32,
+    })
+}
+
+/// `world` with a few objects moved to random fixtures and a few dishes made dirty or clean;
+/// edits the world refuses (the stove taken, a fixture nobody reaches) are skipped.
+fn scramble(world: &World, r: &mut impl Rng) -> World {
+    let mut w = world.clone();
+    if w.objects.is_empty() {
+        return w;
+    }
+    for _ in 0..r.random_range(0..=4) {
+        let o = &w.objects[r.random_range(0..w.objects.len())];
+        let f = &w.layout.fixtures[r.random_range(0..w.layout.fixtures.len())];
+        let e = Edit::MoveObject { object: o.name.clone(), to: f.name.clone() };
+        if let Ok(next) = edit::apply(&w, &e) {
+            w = next;
+        }
+    }
+    for _ in 0..r.random_range(0..=3) {
+        let o = &w.objects[r.random_range(0..w.objects.len())];
+        if edit::states_of(w.kind, &o.class).iter().any(|s| s == "dirty") {
+            let e = Edit::SetState { object: o.name.clone(), state: "dirty".into(), on: r.random_bool(0.5) };
+            if let Ok(next) = edit::apply(&w, &e) {
+                w = next;
+            }
+        }
+    }
+    w
+}
+
+fn push_tensor(
+    header: &mut BTreeMap<String, serde_json::Value>,
+    data: &mut Vec<u8>,
+    name: &str,
+    dtype: &str,
+    shape: &[usize],
+    bytes: Vec<u8>,
+) {
+    let start = data.len();
+    data.extend_from_slice(&bytes);
+    header.insert(
+        name.to_string(),
+        serde_json::json!({ "dtype": dtype, "shape": shape, "data_offsets": [start, data.len()] }),
+    );
+}
+
+fn le_f32(v: impl IntoIterator<Item = f32>) -> Vec<u8> {
+    v.into_iter().flat_map(f32::to_le_bytes).collect()
+}
+
+fn le_i64(v: impl IntoIterator<Item = i64>) -> Vec<u8> {
+    v.into_iter().flat_map(i64::to_le_bytes).collect()
+}
+
+/// The samples as a safetensors file (see the module documentation).
+pub fn encode(info: &DatasetInfo, samples: &[Sample]) -> Vec<u8> {
+    let schema = FeatureSchema::shipped();
+    let width = schema.width();
+    let mut header = BTreeMap::new();
+    let mut data = Vec::new();
+    let nodes: usize = samples.iter().map(|s| s.features.len() / width).sum();
+    let edges: usize = samples.iter().map(|s| s.edges.len()).sum();
+    let offsets = |count: &dyn Fn(&Sample) -> usize| -> Vec<i64> {
+        std::iter::once(0)
+            .chain(samples.iter().scan(0i64, |acc, s| {
+                *acc += count(s) as i64;
+                Some(*acc)
+            }))
+            .collect()
+    };
+    push_tensor(
+        &mut header,
+        &mut data,
+        "features",
+        "F32",
+        &[nodes, width],
+        le_f32(samples.iter().flat_map(|s| s.features.iter().copied())),
+    );
+    push_tensor(
+        &mut header,
+        &mut data,
+        "node_offsets",
+        "I64",
+        &[samples.len() + 1],
+        le_i64(offsets(&|s| s.features.len() / width)),
+    );
+    push_tensor(
+        &mut header,
+        &mut data,
+        "edges",
+        "I64",
+        &[edges, 2],
+        le_i64(samples.iter().flat_map(|s| s.edges.iter().flat_map(|&(a, b)| [a as i64, b as i64]))),
+    );
+    push_tensor(
+        &mut header,
+        &mut data,
+        "edge_offsets",
+        "I64",
+        &[samples.len() + 1],
+        le_i64(offsets(&|s| s.edges.len())),
+    );
+    push_tensor(
+        &mut header,
+        &mut data,
+        "labels",
+        "F32",
+        &[samples.len()],
+        le_f32(samples.iter().map(|s| s.label)),
+    );
+    push_tensor(
+        &mut header,
+        &mut data,
+        "world_seeds",
+        "I64",
+        &[samples.len()],
+        le_i64(samples.iter().map(|s| s.world_seed as i64)),
+    );
+    header.insert(
+        "__metadata__".into(),
+        serde_json::json!({
+            "format": FORMAT, "schema_version": schema.version.to_string(), "features": schema.features.join(","),
+            "world": info.kind.name(), "robot": info.robot, "seed": info.seed.to_string(),
+        }),
+    );
+    let mut text = serde_json::to_string(&header).expect("a JSON header");
+    // Tensors start 8-byte aligned, as safetensors readers prefer.
+    while (8 + text.len()) % 8 != 0 {
+        text.push(' ');
+    }
+    let mut out = (text.len() as u64).to_le_bytes().to_vec();
+    out.extend_from_slice(text.as_bytes());
+    out.extend_from_slice(&data);
+    out
+}
+
+fn bad(why: impl Into<String>) -> CoreError {
+    CoreError::Schema(format!("not a {FORMAT} file: {}", why.into()))
+}
+
+/// Reads what [`encode`] wrote; a file of another format, schema or layout is refused, saying why.
+pub fn decode(bytes: &[u8]) -> Result<(DatasetInfo, Vec<Sample>), CoreError> {
+    let len = bytes.get(..8).ok_or_else(|| bad("shorter than its header length"))?;
+    let len = u64::from_le_bytes(len.try_into().expect("8 bytes")) as usize;
+    let text = bytes.get(8..8usize.saturating_add(len)).ok_or_else(|| bad("the header runs past the end"))?;
+    let header: serde_json::Value = serde_json::from_slice(text).map_err(|e| bad(format!("header: {e}")))?;
+    let data = &bytes[8 + len..];
+    let meta = &header["__metadata__"];
+    if meta["format"] != FORMAT {
+        return Err(bad(format!("format is {}", meta["format"])));
+    }
+    let schema = FeatureSchema::shipped();
+    if meta["schema_version"] != schema.version.to_string().as_str() {
+        return Err(bad(format!(
+            "schema version {} (this program: {})",
+            meta["schema_version"], schema.version
+        )));
+    }
+    let kind: WorldKind = meta["world"].as_str().unwrap_or("").parse()?;
+    let robot = meta["robot"].as_str().unwrap_or("").to_string();
+    let seed = meta["seed"].as_str().and_then(|s| s.parse().ok()).ok_or_else(|| bad("no seed"))?;
+    let tensor = |name: &str, dtype: &str| -> Result<&[u8], CoreError> {
+        let t = &header[name];
+        if t["dtype"] != dtype {
+            return Err(bad(format!("`{name}` is not {dtype}")));
+        }
+        let (a, b) = (t["data_offsets"][0].as_u64(), t["data_offsets"][1].as_u64());
+        let (a, b) = (a.ok_or_else(|| bad(format!("no `{name}`")))? as usize, b.unwrap_or(0) as usize);
+        data.get(a..b).ok_or_else(|| bad(format!("`{name}` runs past the end")))
+    };
+    let f32s = |b: &[u8]| -> Vec<f32> {
+        b.chunks_exact(4).map(|c| f32::from_le_bytes(c.try_into().expect("4"))).collect()
+    };
+    let i64s = |b: &[u8]| -> Vec<i64> {
+        b.chunks_exact(8).map(|c| i64::from_le_bytes(c.try_into().expect("8"))).collect()
+    };
+    let features = f32s(tensor("features", "F32")?);
+    let node_offsets = i64s(tensor("node_offsets", "I64")?);
+    let edges = i64s(tensor("edges", "I64")?);
+    let edge_offsets = i64s(tensor("edge_offsets", "I64")?);
+    let labels = f32s(tensor("labels", "F32")?);
+    let seeds = i64s(tensor("world_seeds", "I64")?);
+    let g = labels.len();
+    if node_offsets.len() != g + 1 || edge_offsets.len() != g + 1 || seeds.len() != g {
+        return Err(bad("tensor lengths disagree"));
+    }
+    let width = schema.width();
+    let mut samples = Vec::with_capacity(g);
+    for i in 0..g {
+        let (n0, n1) = (node_offsets[i] as usize * width, node_offsets[i + 1] as usize * width);
+        let (e0, e1) = (edge_offsets[i] as usize * 2, edge_offsets[i + 1] as usize * 2);
+        let feats = features.get(n0..n1).ok_or_else(|| bad("node offsets past the features"))?;
+        let es = edges.get(e0..e1).ok_or_else(|| bad("edge offsets past the edges"))?;
+        samples.push(Sample {
+            world_seed: seeds[i] as u64,
+            features: feats.to_vec(),
+            edges: es.chunks_exact(2).map(|c| (c[0] as usize, c[1] as usize)).collect(),
+            label: labels[i],
+        });
+    }
+    Ok((DatasetInfo { kind, robot, seed }, samples))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn samples_are_labelled_by_the_oracle_and_depend_only_on_seed_and_index() {
+        let a = sample(WorldKind::Restaurant, "cook", 7, 3, 2).unwrap();
+        let b = sample(WorldKind::Restaurant, "cook", 7, 3, 2).unwrap();
+        assert_eq!(a, b);
+        assert_eq!(a.world_seed, 8, "index 3 with 2 states per world is in the second world");
+        assert!(a.label > 0.0, "the cook always has work to expect");
+        let other = sample(WorldKind::Restaurant, "cook", 7, 2, 2).unwrap();
+        assert_eq!(other.world_seed, 8);
+        assert_ne!(a.features, other.features, "two states of one world differ");
+        assert!(sample(WorldKind::Restaurant, "chef", 7, 0, 2).is_err());
+    }
+
+    #[test]
+    fn the_file_reads_back_and_foreign_files_are_refused() {
+        let samples: Vec<Sample> =
+            (0..3).map(|i| sample(WorldKind::Home, "living", 1, i, 2).unwrap()).collect();
+        let info = DatasetInfo { kind: WorldKind::Home, robot: "living".into(), seed: 1 };
+        let bytes = encode(&info, &samples);
+        assert_eq!((u64::from_le_bytes(bytes[..8].try_into().unwrap()) + 8) % 8, 0);
+        let (back_info, back) = decode(&bytes).unwrap();
+        assert_eq!((back_info, back), (info.clone(), samples));
+        assert!(decode(&bytes[..4]).is_err());
+        // Same length, another format version.
+        let at = bytes.windows(FORMAT.len()).position(|w| w == FORMAT.as_bytes()).unwrap();
+        let mut other = bytes.clone();
+        other[at + FORMAT.len() - 1] = b'9';
+        assert!(decode(&other).unwrap_err().to_string().contains("format is \"courtesy-scene-graphs/9\""));
+    }
+}
