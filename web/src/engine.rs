@@ -13,7 +13,7 @@ pub enum Request {
     Load {
         /// The scenario.
         scenario: Scenario,
-        /// `oracle` (or `learned`, once models ship).
+        /// `oracle` or `learned`.
         estimator: String,
     },
     /// Plan the next task with every policy.
@@ -217,9 +217,9 @@ mod tests {
         let got = run(&mut e, Request::Load { scenario, estimator: "oracle".into() });
         assert!(matches!(&got[0], Response::Failed { error } if error.contains("unknown robot `chef`")));
         let scenario = Scenario::new(WorldKind::Restaurant, 4);
-        let got = run(&mut e, Request::Load { scenario, estimator: "learned".into() });
+        let got = run(&mut e, Request::Load { scenario, estimator: "psychic".into() });
         assert!(
-            matches!(&got[0], Response::Failed { error } if error.contains("`learned` is not available"))
+            matches!(&got[0], Response::Failed { error } if error.contains("unknown estimator `psychic`"))
         );
     }
 

@@ -5,7 +5,7 @@
 use crate::engine::{Request, Response};
 use courtesy_core::edit::{self, Edit};
 use courtesy_core::layout::Point;
-use courtesy_core::session::{StepView, POLICIES};
+use courtesy_core::session::{StepView, ESTIMATORS, POLICIES};
 use courtesy_core::{Scenario, Task, World, WorldKind};
 use std::rc::Rc;
 
@@ -321,10 +321,11 @@ impl Model {
                 self.replace(Scenario::new(self.scenario.kind, seed))
             }
             Msg::SetEstimator(e) => {
-                if e != "oracle" {
-                    return self.error(format!(
-                        "The `{e}` estimator needs trained models, which this build does not ship yet; planning stays with the oracle"
-                    ));
+                if !ESTIMATORS.contains(&e.as_str()) {
+                    return self.error(format!("There is no `{e}` estimator: choose oracle or learned"));
+                }
+                if let Err(why) = self.can_edit() {
+                    return self.error(format!("Changing the estimator replans every step: {why}"));
                 }
                 self.estimator = e;
                 self.reload()
@@ -867,8 +868,9 @@ mod tests {
         assert!(matches!(&m.notice, Some(Notice::Error(t)) if t.contains("whole number")));
         m.update(Msg::SetRunCount("1000".into()));
         assert!(matches!(&m.notice, Some(Notice::Error(t)) if t.contains("between 1 and")));
-        m.update(Msg::SetEstimator("learned".into()));
+        m.update(Msg::SetEstimator("psychic".into()));
         assert_eq!(m.estimator, "oracle");
+        assert!(matches!(&m.notice, Some(Notice::Error(t)) if t.contains("no `psychic` estimator")));
     }
 
     #[test]

@@ -7,7 +7,7 @@
 use crate::load::Failure;
 use crate::plot::{line_chart, Series};
 use courtesy_core::{
-    draw_sequence, run_sequence_with, Anticipatory, Estimator, Interlude, Myopic, Objective, OracleEstimator,
+    draw_sequence, estimator_named, run_sequence_with, Anticipatory, Estimator, Interlude, Myopic, Objective,
     Policy, Proactive, ProactiveOptions, SamplingOptions, SequenceResult, Shared, World, WorldKind,
 };
 use rayon::prelude::*;
@@ -168,13 +168,11 @@ fn default_placements() -> usize {
 pub fn run(args: &BenchArgs) -> Result<(String, i32), Failure> {
     let kind: WorldKind =
         args.world.parse().map_err(|e: courtesy_core::CoreError| Failure::input(e.to_string()))?;
-    if args.estimator != "oracle" {
-        let why = if args.estimator == "learned" {
-            "the learned estimators need trained models, which this build does not ship yet".to_string()
-        } else {
-            format!("unknown estimator `{}`", args.estimator)
-        };
-        return Err(Failure::input(format!("--estimator {}: {why}; expected `oracle`", args.estimator)));
+    if !courtesy_core::session::ESTIMATORS.contains(&args.estimator.as_str()) {
+        return Err(Failure::input(format!(
+            "--estimator {}: unknown estimator; expected `oracle` or `learned`",
+            args.estimator
+        )));
     }
     if args.tasks_per_robot == 0 || args.sequences == Some(0) || args.max_proxies == 0 {
         return Err(Failure::input(
@@ -390,8 +388,9 @@ fn run_one(args: &BenchArgs, kind: WorldKind, config: &Config, seed: u64) -> Res
         placements_per_object: args.placements_per_object,
         ..SamplingOptions::default()
     };
-    // One oracle per sequence, shared by every policy: its cache is exact, so sharing only saves time.
-    let shared = Shared::new(OracleEstimator::new(&world).map_err(core)?);
+    // One estimator per sequence, shared by every policy: the oracle's cache is exact, so
+    // sharing only saves time.
+    let shared = Shared::new(estimator_named(&args.estimator, &world).map_err(core)?);
     let oracle = || -> Result<Box<dyn Estimator>, Failure> { Ok(Box::new(shared.clone())) };
     let mut runs = BTreeMap::new();
     for &run in &config.runs {

@@ -3,7 +3,7 @@
 use crate::load::Failure;
 use courtesy_core::session::POLICIES;
 use courtesy_core::{
-    simulate, Anticipatory, Myopic, Objective, OracleEstimator, Policy, SamplingOptions, Scenario, Session,
+    estimator_named, simulate, Anticipatory, Myopic, Objective, Policy, SamplingOptions, Scenario, Session,
     World, WorldKind,
 };
 use std::fmt::Write;
@@ -66,7 +66,7 @@ pub fn run(args: &SimulateArgs) -> Result<(String, i32), Failure> {
     if args.sequences > 1 {
         return summary(args, kind, &robots, objective);
     }
-    let mut policy = policy_for(objective, &world)?;
+    let mut policy = policy_for(objective, &world, &args.estimator)?;
     let result = simulate(&world, &robots, args.tasks_per_robot, policy.as_mut(), args.seed)
         .map_err(|e| Failure::input(e.to_string()))?;
     if args.json {
@@ -162,8 +162,11 @@ fn replay(args: &SimulateArgs, text: &str) -> Result<(String, i32), Failure> {
 
 /// The anticipatory objective `--policy` names (`None`: myopic), after checking `--estimator`.
 fn objective(args: &SimulateArgs) -> Result<Option<Objective>, Failure> {
-    if args.estimator != "oracle" {
-        return Err(Failure::input(format!("unknown estimator `{}`: expected `oracle`", args.estimator)));
+    if !courtesy_core::session::ESTIMATORS.contains(&args.estimator.as_str()) {
+        return Err(Failure::input(format!(
+            "unknown estimator `{}`: expected `oracle` or `learned`",
+            args.estimator
+        )));
     }
     match args.policy.as_str() {
         "myopic" => Ok(None),
@@ -176,10 +179,14 @@ fn objective(args: &SimulateArgs) -> Result<Option<Objective>, Failure> {
 }
 
 /// The policy for `objective` in `world` (an anticipatory one has an oracle of its own world).
-fn policy_for(objective: Option<Objective>, world: &World) -> Result<Box<dyn Policy>, Failure> {
+fn policy_for(
+    objective: Option<Objective>,
+    world: &World,
+    estimator: &str,
+) -> Result<Box<dyn Policy>, Failure> {
     let Some(objective) = objective else { return Ok(Box::new(Myopic)) };
-    let oracle = OracleEstimator::new(world).map_err(|e| Failure::input(e.to_string()))?;
-    Ok(Box::new(Anticipatory::new(objective, Box::new(oracle), SamplingOptions::default())))
+    let estimator = estimator_named(estimator, world).map_err(|e| Failure::input(e.to_string()))?;
+    Ok(Box::new(Anticipatory::new(objective, estimator, SamplingOptions::default())))
 }
 
 fn summary(
@@ -192,7 +199,7 @@ fn summary(
     let mut results = Vec::new();
     for seed in args.seed..args.seed + args.sequences {
         let world = World::generate(kind, seed);
-        let mut policy = policy_for(objective, &world)?;
+        let mut policy = policy_for(objective, &world, &args.estimator)?;
         let r = simulate(&world, robots, args.tasks_per_robot, policy.as_mut(), seed)
             .map_err(|e| Failure::input(e.to_string()))?;
         eprint!("\rsequence {}/{}", results.len() + 1, args.sequences);

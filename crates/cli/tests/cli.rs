@@ -323,9 +323,12 @@ fn bench_refuses_bad_settings_with_clear_errors() {
     let (code, _, stderr) = run(&["bench", "--robots", "cook,cook", "--sequences", "1", "--out", o]);
     assert_eq!(code, 1);
     assert!(stderr.contains("robot `cook` is named twice"), "{stderr}");
-    let (code, _, stderr) = run(&["bench", "--estimator", "learned", "--sequences", "1", "--out", o]);
+    let (code, _, stderr) = run(&["bench", "--estimator", "psychic", "--sequences", "1", "--out", o]);
     assert_eq!(code, 1);
-    assert!(stderr.contains("--estimator learned") && stderr.contains("expected `oracle`"), "{stderr}");
+    assert!(
+        stderr.contains("--estimator psychic") && stderr.contains("expected `oracle` or `learned`"),
+        "{stderr}"
+    );
     let (code, _, stderr) = run(&["bench", "--world", "home", "--table2", "--out", o]);
     assert_eq!(code, 1);
     assert!(stderr.contains("--world restaurant"), "{stderr}");

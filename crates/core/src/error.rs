@@ -53,6 +53,14 @@ pub enum CoreError {
         /// What was expected.
         reason: String,
     },
+    /// A learned model that cannot be used for a robot.
+    #[error("the learned model of `{robot}` {reason}")]
+    Model {
+        /// The robot.
+        robot: String,
+        /// Why not.
+        reason: String,
+    },
     /// A feature schema that does not read, or a world it cannot describe.
     #[error("scene-graph schema: {0}")]
     Schema(String),
@@ -60,6 +68,6 @@ pub enum CoreError {
     #[error("unknown policy `{0}`: expected myopic, selfish or courteous")]
     UnknownPolicy(String),
     /// An estimator that does not exist or is not available.
-    #[error("estimator `{0}` is not available: expected `oracle` (the learned estimators arrive with trained models)")]
+    #[error("unknown estimator `{0}`: expected `oracle` or `learned`")]
     UnknownEstimator(String),
 }

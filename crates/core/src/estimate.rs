@@ -134,6 +134,29 @@ impl<E: Estimator> Estimator for Shared<E> {
     }
 }
 
+impl Estimator for Box<dyn Estimator> {
+    fn name(&self) -> &'static str {
+        self.as_ref().name()
+    }
+
+    fn anticipatory_costs(
+        &mut self,
+        states: &[State],
+        robots: &[String],
+    ) -> Result<Vec<Vec<f64>>, CoreError> {
+        self.as_mut().anticipatory_costs(states, robots)
+    }
+}
+
+/// The estimator called `name` for `world`: `oracle` (exact) or `learned` (the shipped GNNs).
+pub fn estimator_named(name: &str, world: &World) -> Result<Box<dyn Estimator>, CoreError> {
+    match name {
+        "oracle" => Ok(Box::new(OracleEstimator::new(world)?)),
+        "learned" => Ok(Box::new(crate::learned::LearnedEstimator::shipped(world)?)),
+        other => Err(CoreError::UnknownEstimator(other.to_string())),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -26,6 +26,7 @@ pub mod fact;
 mod gen;
 pub mod home;
 pub mod layout;
+pub mod learned;
 pub mod policy;
 pub mod proactive;
 pub mod restaurant;
@@ -40,7 +41,7 @@ pub mod world;
 
 pub use anticipatory::{Anticipatory, Objective, ScoredCandidate};
 pub use error::CoreError;
-pub use estimate::{Estimator, OracleEstimator, Shared};
+pub use estimate::{estimator_named, Estimator, OracleEstimator, Shared};
 pub use fact::Fact;
 pub use policy::{Decision, Myopic, Policy, StepContext};
 pub use proactive::{Proactive, ProactiveOptions};

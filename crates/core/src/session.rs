@@ -7,7 +7,7 @@
 
 use crate::anticipatory::{Anticipatory, Objective};
 use crate::error::CoreError;
-use crate::estimate::{OracleEstimator, Shared};
+use crate::estimate::{estimator_named, Estimator, Shared};
 use crate::policy::{Myopic, Policy};
 use crate::sampling::SamplingOptions;
 use crate::scenario::Scenario;
@@ -69,19 +69,17 @@ impl Session {
         }
         let grounded = world.grounded()?;
         let start = world.initial_state(&present)?;
-        let mut oracle: Option<Shared<OracleEstimator>> = None;
+        // One estimator for both anticipatory policies: the oracle's cache then serves both.
+        let mut shared: Option<Shared<Box<dyn Estimator>>> = None;
         let mut tracks = Vec::new();
         for &name in policies {
             let policy: Box<dyn Policy> = match name {
                 "myopic" => Box::new(Myopic),
                 "selfish" | "courteous" => {
                     let objective = if name == "selfish" { Objective::Selfish } else { Objective::Courteous };
-                    let estimator = match estimator {
-                        "oracle" => match &oracle {
-                            Some(o) => o.clone(),
-                            None => oracle.insert(Shared::new(OracleEstimator::new(&world)?)).clone(),
-                        },
-                        other => return Err(CoreError::UnknownEstimator(other.to_string())),
+                    let estimator = match &shared {
+                        Some(e) => e.clone(),
+                        None => shared.insert(Shared::new(estimator_named(estimator, &world)?)).clone(),
                     };
                     Box::new(Anticipatory::new(objective, Box::new(estimator), sampling.clone()))
                 }
@@ -199,6 +197,7 @@ impl Session {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::estimate::OracleEstimator;
     use crate::world::WorldKind;
 
     fn session(present: &[&str]) -> Session {

@@ -1,0 +1,163 @@
+//! The learned estimator of anticipatory cost (paper Sec. V-B): one GNN per robot over the scene
+//! graph of a state, trained offline on oracle labels (`models/train`) and run here by
+//! `tract-onnx`, natively and in the browser alike.
+//!
+//! A model takes padded batches — `x` [B, N, F] node features, `adj` [B, N, N] adjacency,
+//! `mask` [B, N] real nodes — and gives `V_ap` in seconds [B]. All candidate states of a step
+//! go through in one call per robot. A model records the feature-schema version it was trained
+//! with; one made for another schema, world, robot or feature count is refused on load.
+
+use crate::error::CoreError;
+use crate::estimate::Estimator;
+use crate::scene_graph::{node_count_of, scene_graph, FeatureSchema};
+use crate::world::{World, WorldKind};
+use courtesy_planner::State;
+use std::collections::HashMap;
+use tract_onnx::prelude::*;
+
+type Plan = std::sync::Arc<TypedSimplePlan>;
+
+/// The models this program ships, by (world, robot).
+pub fn shipped_model(kind: WorldKind, robot: &str) -> Option<&'static [u8]> {
+    Some(match (kind, robot) {
+        (WorldKind::Restaurant, "cook") => include_bytes!("../../../models/restaurant/cook.onnx"),
+        (WorldKind::Restaurant, "server") => include_bytes!("../../../models/restaurant/server.onnx"),
+        (WorldKind::Restaurant, "cleaner") => include_bytes!("../../../models/restaurant/cleaner.onnx"),
+        (WorldKind::Home, "kitchen") => include_bytes!("../../../models/home/kitchen.onnx"),
+        (WorldKind::Home, "living") => include_bytes!("../../../models/home/living.onnx"),
+        _ => return None,
+    })
+}
+
+/// One robot's model, ready to run.
+pub struct RobotModel {
+    plan: Plan,
+    robot: String,
+}
+
+fn property(model: &InferenceModel, key: &str) -> Option<String> {
+    model
+        .properties
+        .get(&format!("onnx.metadata_props.{key}"))
+        .and_then(|t| t.to_plain_array_view::<String>().ok().and_then(|v| v.iter().next().cloned()))
+}
+
+impl RobotModel {
+    /// Loads `robot`'s model of a `kind` world from ONNX bytes, checking what it was made for.
+    pub fn from_bytes(kind: WorldKind, robot: &str, bytes: &[u8]) -> Result<RobotModel, CoreError> {
+        let bad = |why: String| CoreError::Model { robot: robot.to_string(), reason: why };
+        let model = tract_onnx::onnx()
+            .model_for_read(&mut std::io::Cursor::new(bytes))
+            .map_err(|e| bad(format!("not a readable ONNX model: {e}")))?;
+        let schema = FeatureSchema::shipped();
+        let version = property(&model, "courtesy_schema_version");
+        if version.as_deref() != Some(schema.version.to_string().as_str()) {
+            return Err(bad(format!(
+                "made for feature schema version {}, this program uses version {}: train it again",
+                version.unwrap_or_else(|| "(none)".into()),
+                schema.version
+            )));
+        }
+        for (key, want) in [("courtesy_world", kind.name()), ("courtesy_robot", robot)] {
+            let got = property(&model, key).unwrap_or_default();
+            if got != want {
+                return Err(bad(format!("made for {} `{got}`, not `{want}`", &key["courtesy_".len()..])));
+            }
+        }
+        let features = property(&model, "courtesy_features").and_then(|f| f.parse::<usize>().ok());
+        if features != Some(schema.width()) {
+            return Err(bad(format!(
+                "expects {features:?} features per node, the schema has {}",
+                schema.width()
+            )));
+        }
+        let (b, n) = (model.symbols.sym("batch"), model.symbols.sym("nodes"));
+        let width = schema.width() as i64;
+        let plan = model
+            .with_input_fact(0, f32::fact(&[b.to_dim(), n.to_dim(), width.to_dim()]).into())
+            .and_then(|m| m.with_input_fact(1, f32::fact(&[b.to_dim(), n.to_dim(), n.to_dim()]).into()))
+            .and_then(|m| m.with_input_fact(2, f32::fact(&[b.to_dim(), n.to_dim()]).into()))
+            .and_then(|m| m.into_optimized())
+            .and_then(|m| m.into_runnable())
+            .map_err(|e| bad(format!("does not take x [batch, nodes, {width}], adj, mask: {e}")))?;
+        Ok(RobotModel { plan, robot: robot.to_string() })
+    }
+
+    /// `V_ap` in seconds for each padded graph: `x` [B, N, F], `adj` [B, N, N], `mask` [B, N].
+    pub fn run(
+        &self,
+        b: usize,
+        n: usize,
+        x: Vec<f32>,
+        adj: Vec<f32>,
+        mask: Vec<f32>,
+    ) -> Result<Vec<f32>, CoreError> {
+        let bad = |e: TractError| CoreError::Model {
+            robot: self.robot.clone(),
+            reason: format!("running it failed: {e}"),
+        };
+        let width = FeatureSchema::shipped().width();
+        let x = Tensor::from_shape(&[b, n, width], &x).map_err(bad)?;
+        let adj = Tensor::from_shape(&[b, n, n], &adj).map_err(bad)?;
+        let mask = Tensor::from_shape(&[b, n], &mask).map_err(bad)?;
+        let out = self.plan.run(tvec!(x.into(), adj.into(), mask.into())).map_err(bad)?;
+        let v = out[0].to_plain_array_view::<f32>().map_err(bad)?;
+        Ok(v.iter().copied().collect())
+    }
+}
+
+/// `V_ap^r(s)` from each robot's learned model.
+pub struct LearnedEstimator {
+    world: World,
+    models: HashMap<String, RobotModel>,
+}
+
+impl LearnedEstimator {
+    /// The estimator with this program's models for every robot of `world`.
+    pub fn shipped(world: &World) -> Result<LearnedEstimator, CoreError> {
+        let mut models = HashMap::new();
+        for id in world.robot_ids() {
+            let bytes = shipped_model(world.kind, &id).ok_or_else(|| CoreError::Model {
+                robot: id.clone(),
+                reason: "no model ships for it".into(),
+            })?;
+            models.insert(id.clone(), RobotModel::from_bytes(world.kind, &id, bytes)?);
+        }
+        Ok(LearnedEstimator { world: world.clone(), models })
+    }
+}
+
+impl Estimator for LearnedEstimator {
+    fn name(&self) -> &'static str {
+        "learned"
+    }
+
+    fn anticipatory_costs(
+        &mut self,
+        states: &[State],
+        robots: &[String],
+    ) -> Result<Vec<Vec<f64>>, CoreError> {
+        let schema = FeatureSchema::shipped();
+        let n = node_count_of(&self.world);
+        let b = states.len();
+        let mut x = Vec::with_capacity(b * n * schema.width());
+        let mut adj = Vec::with_capacity(b * n * n);
+        for s in states {
+            let g = scene_graph(&self.world, s, schema)?;
+            x.extend(g.feature_matrix());
+            adj.extend(g.adjacency());
+        }
+        let mask = vec![1.0; b * n];
+        let mut per_robot = Vec::with_capacity(robots.len());
+        for r in robots {
+            let model = self.models.get(r).ok_or_else(|| CoreError::UnknownRobot {
+                id: r.clone(),
+                world: self.world.kind.name().to_string(),
+                known: self.world.robot_ids().join(", "),
+            })?;
+            per_robot.push(model.run(b, n, x.clone(), adj.clone(), mask.clone())?);
+        }
+        // Estimators speak in tenths of a second, as the domains' costs do.
+        Ok((0..b).map(|i| per_robot.iter().map(|v| f64::from(v[i]) * 10.0).collect()).collect())
+    }
+}
