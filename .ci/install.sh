@@ -27,3 +27,17 @@ if [ "$have" != "$want" ]; then
   # Not --locked: its lock file names a crate version this registry mirror lacks.
   cargo install wasm-bindgen-cli --version "$want" --force --quiet
 fi
+
+# The trainer's Python environment (models/train/requirements.txt: torch brings ~3 GB; about
+# 90 s from PyPI), for the training smoke run. COURTESY_TRAIN_VENV points at an existing one.
+venv=${COURTESY_TRAIN_VENV:-.venv-train}
+if ! "$venv/bin/python" -c "import torch, onnx, onnxscript, onnxruntime, safetensors" 2>/dev/null; then
+  if ! python3 -c "import ensurepip" 2>/dev/null; then
+    echo "install: python3-venv (Debian)"
+    apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq python3-venv >/dev/null
+  fi
+  echo "install: the trainer's Python packages into $venv (models/train/requirements.txt)"
+  python3 -m venv "$venv"
+  "$venv/bin/pip" install --quiet --disable-pip-version-check -r models/train/requirements.txt
+fi

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Runs every test: native (`cargo test`), in headless Chromium (`wasm-pack test`), and the web
-# app end to end in a real Chromium page (`cargo xtask e2e`).
+# Runs every test: native (`cargo test`), in headless Chromium (`wasm-pack test`), the trainer's
+# smoke run, and the web app end to end in a real Chromium page (`cargo xtask e2e`).
 # On a fresh machine it first installs what is missing (see .ci/install.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -10,10 +10,16 @@ bash .ci/install.sh
 echo "== native tests (cargo test --workspace)"
 cargo test --workspace
 
+# One build for the three crates' browser tests (planner, core with the learned-model parity
+# test, the web app's components): built together, they share one set of features, so tract
+# is compiled for wasm once.
 echo "== browser tests (wasm-pack test --headless --chrome)"
-for crate in crates/planner crates/core web; do
-  wasm-pack test --headless --chrome "$crate"
-done
+wasm-pack test --headless --chrome web --package courtesy-planner --package courtesy-core --package courtesy-web
 
+echo "== the trainer's smoke run (models/train/smoke.sh)"
+bash models/train/smoke.sh target/debug/courtesy
+
+# The CLI that `cargo test` built answers the page's scenarios (`cargo run` would build it
+# again with other features).
 echo "== the web app end to end in Chromium (cargo xtask e2e)"
-cargo xtask e2e
+cargo xtask e2e --cli target/debug/courtesy

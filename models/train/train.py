@@ -2,8 +2,8 @@
 
     python models/train/train.py --world restaurant --data data --out models/restaurant
 
-reads `data/<world>-<robot>.safetensors` for every robot of the world (made by
-`courtesy datagen`), trains each robot's model on that robot's data only, and writes
+reads `data/<world>-<robot>.safetensors` and any `data/<world>-<robot>-*.safetensors` (more
+runs of `courtesy datagen`, with other seeds) for every robot of the world, trains each robot's model on that robot's data only, and writes
 `<out>/<robot>.onnx`, `<out>/<robot>.json` (metadata: schema version, data size, seeds,
 validation and test MAE against the oracle, training time) and `<out>/<robot>.parity.json`
 (a few test graphs with PyTorch's outputs, which the Rust side must reproduce within 1e-4).
@@ -134,9 +134,28 @@ def evaluate(model, graphs, labels, size=256):
     return float(np.abs(pred - labels).mean()) if len(labels) else float("nan"), pred
 
 
+def load_all(folder, world, robot):
+    """Every datagen file of `robot` in `folder`, concatenated; the files' names and metadata."""
+    folder = pathlib.Path(folder)
+    paths = sorted(p for p in [folder / f"{world}-{robot}.safetensors", *folder.glob(f"{world}-{robot}-*.safetensors")]
+                   if p.exists())
+    if not paths:
+        sys.exit(f"{folder}: no {world}-{robot}.safetensors: run `courtesy datagen --world {world} --robot {robot}`")
+    graphs, labels, seeds, metas = [], [], [], []
+    for path in paths:
+        g, l, s, meta = load(path)
+        if meta.get("world") != world or meta.get("robot") != robot:
+            sys.exit(f"{path}: holds {meta.get('world')}/{meta.get('robot')} states, not {world}/{robot}")
+        graphs += g
+        labels.append(l)
+        seeds.append(s)
+        metas.append(meta)
+    return graphs, np.concatenate(labels), np.concatenate(seeds), paths, metas
+
+
 def train_robot(world, robot, args):
-    path = pathlib.Path(args.data) / f"{world}-{robot}.safetensors"
-    graphs, labels, seeds, meta = load(path)
+    graphs, labels, seeds, paths, metas = load_all(args.data, world, robot)
+    path = paths[0]
     if args.limit:
         graphs, labels, seeds = graphs[: args.limit], labels[: args.limit], seeds[: args.limit]
     split = seeds % 10
@@ -202,7 +221,8 @@ def train_robot(world, robot, args):
     info = {
         "world": world, "robot": robot, "schema_version": SCHEMA["version"], "features": len(SCHEMA["features"]),
         "architecture": f"GIN {WIDTHS}, masked batch norm, leaky ReLU 0.1, mean+sum pooling, linear head",
-        "data": {"file": path.name, "states": len(graphs), "datagen_seed": int(meta["seed"]),
+        "data": {"files": [p.name for p in paths], "states": len(graphs),
+                 "datagen_seeds": [int(m["seed"]) for m in metas],
                  "worlds": int(len(np.unique(seeds))), "train": len(tg), "validation": len(vg), "test": len(sg),
                  "label_mean_s": float(labels.mean())},
         "training": {"seed": args.seed, "epochs": epochs, "batch": args.batch, "lr": args.lr, "loss": "L1",
@@ -219,7 +239,7 @@ def train_robot(world, robot, args):
 def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--world", required=True, choices=sorted(ROBOTS))
-    p.add_argument("--data", default="data", help="folder of <world>-<robot>.safetensors")
+    p.add_argument("--data", default="data", help="folder of <world>-<robot>[-*].safetensors")
     p.add_argument("--out", required=True, help="folder for <robot>.onnx, .json, .parity.json")
     p.add_argument("--robots", default="", help="comma-separated subset (default: all of the world's)")
     p.add_argument("--epochs", type=int, default=200)

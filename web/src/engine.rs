@@ -2,19 +2,22 @@
 //! with [`Response`]s. It runs in a web worker (see [`crate::worker`]) so that planning never
 //! freezes the page; it knows nothing of the DOM, so tests drive it directly.
 
+use courtesy_core::learned::{shipped_model, LearnedEstimator};
 use courtesy_core::session::{StepView, POLICIES};
-use courtesy_core::{edit, SamplingOptions, Scenario, Session, Task};
+use courtesy_core::{
+    edit, estimator_named, Estimator, SamplingOptions, Scenario, Session, Task, World, WorldKind,
+};
 use serde::{Deserialize, Serialize};
+use std::collections::{BTreeMap, HashMap};
 
 /// What the page asks of the engine.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum Request {
-    /// Start a session for the scenario (its edited world and robots) and replay its tasks.
+    /// Start a session for the scenario (its edited world, robots and estimator) and replay its
+    /// tasks.
     Load {
         /// The scenario.
         scenario: Scenario,
-        /// `oracle` or `learned`.
-        estimator: String,
     },
     /// Plan the next task with every policy.
     Step {
@@ -91,13 +94,49 @@ pub enum Response {
     },
 }
 
+/// One world's learned models as fetched: robot → ONNX bytes, or why they could not be had.
+pub type FetchedModels = Result<BTreeMap<String, Vec<u8>>, String>;
+
 /// A session and what it takes to answer requests about it.
 #[derive(Default)]
 pub struct Engine {
     session: Option<Session>,
+    /// Learned models given at run time (the web app fetches its world's), by world.
+    models: HashMap<WorldKind, FetchedModels>,
 }
 
 impl Engine {
+    /// The world (and its robots) whose learned models `request` needs but this engine has
+    /// neither built in nor been given: whoever runs the engine fetches them first
+    /// ([`Engine::provide_models`]).
+    pub fn models_needed(&self, request: &Request) -> Option<(WorldKind, Vec<String>)> {
+        let Request::Load { scenario } = request else { return None };
+        let robots = World::generate(scenario.kind, scenario.seed).robot_ids();
+        let built_in = robots.iter().all(|r| shipped_model(scenario.kind, r).is_some());
+        (scenario.estimator == "learned" && !built_in && !self.models.contains_key(&scenario.kind))
+            .then_some((scenario.kind, robots))
+    }
+
+    /// Gives the engine `kind`'s learned models (or the reason there are none, which a
+    /// session with the learned estimator then reports).
+    pub fn provide_models(&mut self, kind: WorldKind, models: FetchedModels) {
+        self.models.insert(kind, models);
+    }
+
+    /// The estimator called `name` for `world`: the learned one from the models given, if any.
+    fn estimator(&self, name: &str, world: &World) -> Result<Box<dyn Estimator>, courtesy_core::CoreError> {
+        match (name, self.models.get(&world.kind)) {
+            ("learned", Some(Ok(models))) => {
+                Ok(Box::new(LearnedEstimator::from_models(world, &mut |r| models.get(r).cloned())?))
+            }
+            ("learned", Some(Err(why))) => Err(courtesy_core::CoreError::Model {
+                robot: world.robot_ids().join(", "),
+                reason: why.clone(),
+            }),
+            _ => estimator_named(name, world),
+        }
+    }
+
     /// Answers `request`, calling `out` for each response as it is ready (progress first).
     pub fn handle(&mut self, request: Request, out: &mut dyn FnMut(Response)) {
         if let Err(error) = self.try_handle(request, out) {
@@ -108,15 +147,15 @@ impl Engine {
     fn try_handle(&mut self, request: Request, out: &mut dyn FnMut(Response)) -> Result<(), String> {
         let text = |e: courtesy_core::CoreError| e.to_string();
         match request {
-            Request::Load { scenario, estimator } => {
+            Request::Load { scenario } => {
                 self.session = None;
                 let world = scenario.world().map_err(text)?;
                 scenario.check(&world).map_err(text)?;
-                let session = Session::new(
+                let session = Session::with_estimator(
                     world,
                     scenario.robots.clone(),
                     &POLICIES,
-                    &estimator,
+                    &mut |w| self.estimator(&scenario.estimator, w),
                     SamplingOptions::default(),
                 )
                 .map_err(text)?;
@@ -186,8 +225,8 @@ mod tests {
     #[test]
     fn a_step_reports_progress_per_policy_then_the_plans() {
         let mut e = Engine::default();
-        let scenario = Scenario::new(WorldKind::Restaurant, 4);
-        let got = run(&mut e, Request::Load { scenario: scenario.clone(), estimator: "oracle".into() });
+        let scenario = Scenario { estimator: "oracle".into(), ..Scenario::new(WorldKind::Restaurant, 4) };
+        let got = run(&mut e, Request::Load { scenario: scenario.clone() });
         assert_eq!(got, vec![Response::Loaded { steps: 0 }]);
         let task = Task { robot: "cook".into(), id: "make-oats".into(), args: vec![] };
         let got = run(&mut e, Request::Step { task });
@@ -214,20 +253,51 @@ mod tests {
         );
         let mut scenario = Scenario::new(WorldKind::Restaurant, 4);
         scenario.robots = vec!["chef".into()];
-        let got = run(&mut e, Request::Load { scenario, estimator: "oracle".into() });
+        let got = run(&mut e, Request::Load { scenario });
         assert!(matches!(&got[0], Response::Failed { error } if error.contains("unknown robot `chef`")));
-        let scenario = Scenario::new(WorldKind::Restaurant, 4);
-        let got = run(&mut e, Request::Load { scenario, estimator: "psychic".into() });
+        let scenario = Scenario { estimator: "psychic".into(), ..Scenario::new(WorldKind::Restaurant, 4) };
+        let got = run(&mut e, Request::Load { scenario });
         assert!(
             matches!(&got[0], Response::Failed { error } if error.contains("unknown estimator `psychic`"))
         );
     }
 
     #[test]
+    fn learned_models_given_at_run_time_are_used_and_their_absence_explained() {
+        let mut e = Engine::default();
+        let scenario = Scenario::new(WorldKind::Home, 2);
+        let load = Request::Load { scenario: scenario.clone() };
+        // This build has the models built in, so none are needed; given ones take precedence.
+        assert_eq!(e.models_needed(&load), None);
+        e.provide_models(WorldKind::Home, Err("could not fetch models/home/kitchen.onnx: HTTP 404".into()));
+        let got = run(&mut e, load.clone());
+        assert!(
+            matches!(&got[0], Response::Failed { error } if error.contains("HTTP 404") && error.contains("learned model")),
+            "{got:?}"
+        );
+        let corrupt: BTreeMap<String, Vec<u8>> =
+            [("kitchen".to_string(), b"not onnx".to_vec()), ("living".to_string(), Vec::new())].into();
+        e.provide_models(WorldKind::Home, Ok(corrupt));
+        let got = run(&mut e, load.clone());
+        assert!(
+            matches!(&got[0], Response::Failed { error } if error.contains("`kitchen`: not a readable ONNX model")),
+            "{got:?}"
+        );
+        let fetched = ["kitchen", "living"]
+            .map(|r| (r.to_string(), shipped_model(WorldKind::Home, r).unwrap().to_vec()))
+            .into();
+        e.provide_models(WorldKind::Home, Ok(fetched));
+        assert_eq!(run(&mut e, load), vec![Response::Loaded { steps: 0 }]);
+        let task = Task { robot: "kitchen".into(), id: "clear-counter".into(), args: vec![] };
+        let got = run(&mut e, Request::Step { task });
+        assert!(matches!(got.last(), Some(Response::Stepped { .. })), "{got:?}");
+    }
+
+    #[test]
     fn export_gives_the_domain_and_a_problem_from_the_current_state() {
         let mut e = Engine::default();
         let scenario = Scenario::new(WorldKind::Home, 1);
-        run(&mut e, Request::Load { scenario, estimator: "oracle".into() });
+        run(&mut e, Request::Load { scenario });
         let task = Task { robot: "kitchen".into(), id: "clear-counter".into(), args: vec![] };
         let got = run(&mut e, Request::Export { track: 2, task });
         let Response::Exported { domain, problem } = &got[0] else { panic!("{got:?}") };

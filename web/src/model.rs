@@ -58,8 +58,6 @@ pub struct Model {
     pub scenario: Scenario,
     /// The edited world.
     pub world: Rc<World>,
-    /// The estimator of anticipatory cost.
-    pub estimator: String,
     /// Steps planned so far.
     pub steps: Vec<StepEntry>,
     /// What is selected on the map.
@@ -220,7 +218,6 @@ impl Model {
         Model {
             scenario,
             world,
-            estimator: "oracle".into(),
             steps: Vec::new(),
             selection: None,
             view_policy: COURTEOUS,
@@ -251,10 +248,7 @@ impl Model {
         base.tasks.clear();
         vec![
             Effect::SetUrl(self.scenario.encode()),
-            Effect::Send(Request::Load {
-                scenario: self.scenario.clone(),
-                estimator: self.estimator.clone(),
-            }),
+            Effect::Send(Request::Load { scenario: self.scenario.clone() }),
             Effect::Send(Request::Check { scenario: base }),
         ]
     }
@@ -310,24 +304,25 @@ impl Model {
     /// Applies `msg`; returns what the page must do.
     pub fn update(&mut self, msg: Msg) -> Vec<Effect> {
         match msg {
-            Msg::SetKind(kind) => self.replace(Scenario::new(kind, self.scenario.seed)),
+            Msg::SetKind(kind) => self.replace(self.fresh(kind, self.scenario.seed)),
             Msg::SetSeed(text) => match text.trim().parse::<u64>() {
-                Ok(seed) => self.replace(Scenario::new(self.scenario.kind, seed)),
+                Ok(seed) => self.replace(self.fresh(self.scenario.kind, seed)),
                 Err(_) => self
                     .error(format!("The seed must be a whole number from 0 to {}, not `{text}`", u64::MAX)),
             },
             Msg::NewLayout => {
                 let seed = self.scenario.seed.wrapping_add(1);
-                self.replace(Scenario::new(self.scenario.kind, seed))
+                self.replace(self.fresh(self.scenario.kind, seed))
             }
             Msg::SetEstimator(e) => {
                 if !ESTIMATORS.contains(&e.as_str()) {
                     return self.error(format!("There is no `{e}` estimator: choose oracle or learned"));
                 }
-                if let Err(why) = self.can_edit() {
-                    return self.error(format!("Changing the estimator replans every step: {why}"));
+                if self.planning() {
+                    return self.error("Wait: planning is under way".into());
                 }
-                self.estimator = e;
+                // The same tasks, replanned: the two estimators side by side on one scenario.
+                self.scenario.estimator = e;
                 self.reload()
             }
             Msg::Select(s) => {
@@ -493,18 +488,18 @@ impl Model {
         Vec::new()
     }
 
+    /// The generated world of `kind` and `seed`, unedited, keeping the estimator chosen.
+    fn fresh(&self, kind: WorldKind, seed: u64) -> Scenario {
+        Scenario { estimator: self.scenario.estimator.clone(), ..Scenario::new(kind, seed) }
+    }
+
     fn replace(&mut self, scenario: Scenario) -> Vec<Effect> {
         if self.planning() {
             return self.error("Wait: planning is under way".into());
         }
         let notice = self.notice.take();
         // Loads still under way will answer; they are counted so "busy" ends with the last.
-        *self = Model {
-            estimator: self.estimator.clone(),
-            run_count: self.run_count,
-            loading: self.loading,
-            ..Model::new(scenario)
-        };
+        *self = Model { run_count: self.run_count, loading: self.loading, ..Model::new(scenario) };
         self.notice = notice.filter(|n| matches!(n, Notice::Info(_)));
         self.reload()
     }
@@ -787,6 +782,15 @@ mod tests {
             again.steps.iter().map(|s| &s.task).collect::<Vec<_>>(),
             m.steps.iter().map(|s| &s.task).collect::<Vec<_>>()
         );
+        // The other estimator replans the same tasks, and the link says which it is.
+        let tasks: Vec<_> = m.steps.iter().map(|s| s.task.clone()).collect();
+        let effects = m.update(Msg::SetEstimator("oracle".into()));
+        assert!(matches!(&effects[0], Effect::SetUrl(u) if u.ends_with("&est=oracle")), "{effects:?}");
+        settle(&mut m, &mut e, effects);
+        assert_eq!(m.steps.iter().map(|s| s.task.clone()).collect::<Vec<_>>(), tasks);
+        let (oracle, _) = start(&m.scenario.encode());
+        assert_eq!(oracle.scenario.estimator, "oracle");
+        assert_eq!(oracle.totals(), m.totals());
     }
 
     #[test]
@@ -869,7 +873,7 @@ mod tests {
         m.update(Msg::SetRunCount("1000".into()));
         assert!(matches!(&m.notice, Some(Notice::Error(t)) if t.contains("between 1 and")));
         m.update(Msg::SetEstimator("psychic".into()));
-        assert_eq!(m.estimator, "oracle");
+        assert_eq!(m.scenario.estimator, "learned");
         assert!(matches!(&m.notice, Some(Notice::Error(t)) if t.contains("no `psychic` estimator")));
     }
 

@@ -1,14 +1,24 @@
 //! The worker side of the page: `worker.js` loads this same wasm module in a dedicated web
 //! worker and hands every message to [`worker_handle`], so planning never freezes the page.
 //! Requests and responses travel as structured-clone values made by `serde-wasm-bindgen`.
+//!
+//! The learned models are not in the wasm module: a session with the learned estimator first
+//! fetches its world's models (`models/<world>/<robot>.onnx`, beside the page), once; requests
+//! that arrive meanwhile wait, so they are still answered in order.
 
-use crate::engine::{Engine, Request, Response};
+use crate::engine::{Engine, FetchedModels, Request, Response};
+use courtesy_core::learned::model_path;
+use courtesy_core::WorldKind;
 use std::cell::RefCell;
+use std::collections::{BTreeMap, VecDeque};
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
+use wasm_bindgen_futures::JsFuture;
 
 thread_local! {
     static ENGINE: RefCell<Engine> = RefCell::new(Engine::default());
+    /// While models are being fetched: the messages that came in since, in order.
+    static WAITING: RefCell<Option<VecDeque<JsValue>>> = const { RefCell::new(None) };
 }
 
 fn post(response: &Response) {
@@ -22,7 +32,17 @@ fn post(response: &Response) {
 /// Answers one request from the page, posting each response (progress first) as it is ready.
 #[wasm_bindgen]
 pub fn worker_handle(message: JsValue) {
-    let request: Request = match serde_wasm_bindgen::from_value(message) {
+    let queued = WAITING.with(|w| match w.borrow_mut().as_mut() {
+        Some(queue) => {
+            queue.push_back(message.clone());
+            true
+        }
+        None => false,
+    });
+    if queued {
+        return;
+    }
+    let request: Request = match serde_wasm_bindgen::from_value(message.clone()) {
         Ok(r) => r,
         Err(e) => {
             return post(&Response::Failed {
@@ -30,5 +50,47 @@ pub fn worker_handle(message: JsValue) {
             })
         }
     };
+    if let Some((kind, robots)) = ENGINE.with(|e| e.borrow().models_needed(&request)) {
+        WAITING.with(|w| *w.borrow_mut() = Some(VecDeque::from([message])));
+        wasm_bindgen_futures::spawn_local(async move {
+            let fetched = fetch_models(kind, &robots).await;
+            ENGINE.with(|e| e.borrow_mut().provide_models(kind, fetched));
+            let waiting = WAITING.with(|w| w.borrow_mut().take()).unwrap_or_default();
+            // A message may start another fetch; those after it then queue behind it again.
+            for m in waiting {
+                worker_handle(m);
+            }
+        });
+        return;
+    }
     ENGINE.with(|engine| engine.borrow_mut().handle(request, &mut |r| post(&r)));
+}
+
+/// Each robot's model of a `kind` world, fetched side by side from beside the page.
+async fn fetch_models(kind: WorldKind, robots: &[String]) -> FetchedModels {
+    let scope: web_sys::WorkerGlobalScope = js_sys::global().unchecked_into();
+    let said = |e: JsValue| e.as_string().or_else(|| js_sys::JSON::stringify(&e).ok().map(String::from));
+    let pending: Vec<(String, String, js_sys::Promise)> = robots
+        .iter()
+        .map(|r| {
+            let path = model_path(kind, r);
+            let promise = scope.fetch_with_str(&path);
+            (r.clone(), path, promise)
+        })
+        .collect();
+    let mut out = BTreeMap::new();
+    for (robot, path, promise) in pending {
+        let failed = |why: String| format!("could not fetch {path}: {why}");
+        let response: web_sys::Response = JsFuture::from(promise)
+            .await
+            .map_err(|e| failed(said(e).unwrap_or_else(|| "network error".into())))?
+            .unchecked_into();
+        if !response.ok() {
+            return Err(failed(format!("HTTP {} {}", response.status(), response.status_text())));
+        }
+        let body = response.array_buffer().map_err(|e| failed(said(e).unwrap_or_default()))?;
+        let bytes = JsFuture::from(body).await.map_err(|e| failed(said(e).unwrap_or_default()))?;
+        out.insert(robot, js_sys::Uint8Array::new(&bytes).to_vec());
+    }
+    Ok(out)
 }

@@ -139,7 +139,7 @@ async fn a_step_shows_the_plans_core_makes_and_undo_takes_it_back() {
     let world = Scenario::new(WorldKind::Restaurant, 3).world().unwrap();
     let task: Task = world.responsibilities("cook").unwrap().tasks[1].0.clone();
     let robots = world.robot_ids();
-    let mut session = Session::new(world, robots, &POLICIES, "oracle", SamplingOptions::default()).unwrap();
+    let mut session = Session::new(world, robots, &POLICIES, "learned", SamplingOptions::default()).unwrap();
     let views = session.step(&task).unwrap();
     for (p, v) in POLICIES.iter().zip(&views) {
         let shown =

@@ -9,7 +9,7 @@ use crate::serve;
 use crate::webdriver::Browser;
 use serde_json::{json, Value};
 use std::net::TcpListener;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
@@ -125,17 +125,38 @@ fn wait_steps(b: &Browser, n: u64) -> Result<(f64, f64), String> {
     Ok((v[0].as_f64().unwrap_or(f64::NAN), v[1].as_f64().unwrap_or(f64::NAN)))
 }
 
+/// Waits until `condition` (JavaScript) holds of the link and the page is idle and drawn from it
+/// (a change event's update may run after the script that dispatched it has returned).
+fn wait_link(b: &Browser, what: &str, condition: &str) -> Result<(), String> {
+    let script = format!("return ({condition}) && (() => {{ {READY} }})();");
+    b.wait_for(what, &script, STEP_TIMEOUT).map(|_| ())
+}
+
 fn wait_ready(b: &Browser) -> Result<(), String> {
     b.wait_for("the page to be idle", READY, STEP_TIMEOUT).map(|_| ())
 }
 
+/// How to run the CLI: a binary already built (`--cli`; the test script passes the one
+/// `cargo test` built, so that no second build with other features is made), or `cargo run`.
+pub struct Cli {
+    /// The workspace root.
+    pub root: PathBuf,
+    /// The `courtesy` binary, if given.
+    pub binary: Option<PathBuf>,
+}
+
 /// The CLI's `simulate --scenario … --json` answer.
-fn cli_json(root: &Path, scenario: &str) -> Result<Value, String> {
-    let out = Command::new(env!("CARGO"))
-        .current_dir(root)
-        .args(["run", "--quiet", "--package", "courtesy", "--", "simulate", "--scenario", scenario, "--json"])
-        .output()
-        .map_err(|e| format!("could not run the CLI: {e}"))?;
+fn cli_json(cli: &Cli, scenario: &str) -> Result<Value, String> {
+    let args = ["simulate", "--scenario", scenario, "--json"];
+    let out = match &cli.binary {
+        Some(exe) => Command::new(exe).args(args).output(),
+        None => Command::new(env!("CARGO"))
+            .current_dir(&cli.root)
+            .args(["run", "--quiet", "--package", "courtesy", "--"])
+            .args(args)
+            .output(),
+    }
+    .map_err(|e| format!("could not run the CLI: {e}"))?;
     check(
         out.status.success(),
         format!("the CLI failed on `{scenario}`: {}", String::from_utf8_lossy(&out.stderr)),
@@ -144,13 +165,13 @@ fn cli_json(root: &Path, scenario: &str) -> Result<Value, String> {
 }
 
 /// The CLI's per-step costs for `scenario`, one list per policy.
-fn cli_costs(root: &Path, scenario: &str) -> Result<Vec<Vec<f64>>, String> {
-    cli_times(root, scenario).map(|(c, _)| c)
+fn cli_costs(cli: &Cli, scenario: &str) -> Result<Vec<Vec<f64>>, String> {
+    cli_times(cli, scenario).map(|(c, _)| c)
 }
 
 /// The CLI's per-step costs (one list per policy) and its courteous planning times.
-fn cli_times(root: &Path, scenario: &str) -> Result<(Vec<Vec<f64>>, Vec<f64>), String> {
-    let v = cli_json(root, scenario)?;
+fn cli_times(cli: &Cli, scenario: &str) -> Result<(Vec<Vec<f64>>, Vec<f64>), String> {
+    let v = cli_json(cli, scenario)?;
     let steps = v["steps"].as_array().ok_or("the CLI's JSON has no steps")?;
     let costs =
         (0..3).map(|p| steps.iter().map(|s| s[p]["cost"].as_f64().unwrap_or(f64::NAN)).collect()).collect();
@@ -212,18 +233,18 @@ fn save(shots: &Path, name: &str, png: Vec<u8>) -> Result<(), String> {
 }
 
 /// Runs the scenario; prints and saves the report.
-pub fn run(root: &Path, dist: &Path, shots: &Path) -> Result<(), String> {
+pub fn run(cli: &Cli, dist: &Path, shots: &Path) -> Result<(), String> {
     let chromium = which("chromium")
         .or_else(|| which("chromium-browser"))
         .ok_or("chromium is not installed: run `bash .ci/install.sh`")?;
     // The CLI first, so that its build does not count against the page's timings.
     eprintln!("e2e: building the CLI");
-    cli_costs(root, "w=restaurant&s=1&r=cook")?;
+    cli_costs(cli, "w=restaurant&s=1&r=cook")?;
     let port = serve::start(dist, 0)?;
     let base = format!("http://127.0.0.1:{port}/");
     let (_driver, dport) = start_driver()?;
     let b = Browser::open(dport, &chromium, 1400, 1300)?;
-    let result = scenario(root, &b, &base, shots);
+    let result = scenario(cli, &b, &base, shots);
     b.close();
     let report = result?;
     let text = serde_json::to_string_pretty(&report).expect("json");
@@ -234,7 +255,7 @@ pub fn run(root: &Path, dist: &Path, shots: &Path) -> Result<(), String> {
     Ok(())
 }
 
-fn scenario(root: &Path, b: &Browser, base: &str, shots: &Path) -> Result<Value, String> {
+fn scenario(cli: &Cli, b: &Browser, base: &str, shots: &Path) -> Result<Value, String> {
     // Load: the default restaurant with all three robots.
     let clock = Instant::now();
     b.goto(base)?;
@@ -315,10 +336,10 @@ fn scenario(root: &Path, b: &Browser, base: &str, shots: &Path) -> Result<Value,
         format!("the link lost its tasks: #{link}"),
     )?;
     let (page, totals) = page_costs(b)?;
-    let cli = cli_costs(root, &link)?;
-    same_costs(&page, &cli)?;
+    let cli_steps = cli_costs(cli, &link)?;
+    same_costs(&page, &cli_steps)?;
     for (p, t) in totals.iter().enumerate() {
-        let sum: f64 = cli[p].iter().sum();
+        let sum: f64 = cli_steps[p].iter().sum();
         check((t - sum).abs() < 0.051, format!("policy {p}: total shown {t}, CLI {sum:.1}"))?;
     }
     save(shots, "screenshot.png", b.screenshot()?)?;
@@ -342,7 +363,7 @@ fn scenario(root: &Path, b: &Browser, base: &str, shots: &Path) -> Result<Value,
     b.eval("location.reload(); return true;", json!([]))?;
     wait_steps(b, 4)?;
     let (replayed, _) = page_costs(b)?;
-    let cli4: Vec<Vec<f64>> = cli.iter().map(|c| c[..4].to_vec()).collect();
+    let cli4: Vec<Vec<f64>> = cli_steps.iter().map(|c| c[..4].to_vec()).collect();
     same_costs(&replayed, &cli4)?;
 
     // A link that does not read is explained and the default loaded.
@@ -351,15 +372,32 @@ fn scenario(root: &Path, b: &Browser, base: &str, shots: &Path) -> Result<Value,
     wait_ready(b)?;
     wait_text(b, "#notice", "not loaded")?;
 
+    // The estimator: learned by default; the exact oracle is a switch, and the link says so.
+    b.click("#notice .dismiss")?;
+    check(!hash(b)?.contains("est="), "the default link names an estimator")?;
+    b.eval(SET_VALUE, json!(["#estimator", "oracle"]))?;
+    wait_link(b, "the oracle in the link", "location.hash.endsWith('&est=oracle')")?;
+    b.eval(SET_VALUE, json!(["#next-robot", "cook"]))?;
+    b.eval(SET_VALUE, json!(["#next-task", "1"]))?;
+    b.click("#step")?;
+    wait_steps(b, 1)?;
+    let oracle_link = hash(b)?;
+    let (oracle_page, _) = page_costs(b)?;
+    same_costs(&oracle_page, &cli_costs(cli, &oracle_link)?)?;
+    b.eval(SET_VALUE, json!(["#estimator", "learned"]))?;
+    wait_link(b, "the link without the oracle", "!location.hash.includes('est=')")?;
+    wait_steps(b, 1)?;
+    b.click("#undo")?;
+    wait_steps(b, 0)?;
+
     // Timing: ten random steps of the default restaurant, three robots, against the CLI's
     // native planner on the same scenario in this same run.
-    b.click("#notice .dismiss")?;
     b.eval(SET_VALUE, json!(["#run-count", "10"]))?;
     b.click("#run-n")?;
     wait_steps(b, 10)?;
     let timed = b.eval(TIMES, json!([]))?;
     let timed_link = hash(b)?;
-    let native = cli_times(root, &timed_link)?;
+    let native = cli_times(cli, &timed_link)?;
     let (page10, _) = page_costs(b)?;
     same_costs(&page10, &native.0)?;
     let wasm_courteous: Vec<f64> = timed["courteous"]

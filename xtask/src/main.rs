@@ -5,7 +5,8 @@
 //! - `serve [--port N]`: `dist`, then serves `dist/` on 127.0.0.1 and prints the URL.
 //! - `e2e [--screenshots DIR]`: `dist`, then drives headless Chromium through ChromeDriver over
 //!   a real page load: edits the kitchen, steps tasks, checks the costs shown against the CLI's
-//!   for the same scenario, and measures time to interactive and step times.
+//!   for the same scenario (`--cli PATH`: with this `courtesy` binary instead of `cargo run`),
+//!   and measures time to interactive and step times.
 //!
 //! Only `std` and `serde_json`: the machine's Chromium, ChromeDriver and wasm-bindgen do the rest.
 
@@ -23,7 +24,7 @@ fn root() -> PathBuf {
 }
 
 const USAGE: &str =
-    "usage: cargo xtask dist | serve [--port N] [--no-build] | e2e [--screenshots DIR] [--no-build]";
+    "usage: cargo xtask dist | serve [--port N] [--no-build] | e2e [--screenshots DIR] [--cli PATH] [--no-build]";
 
 fn flag_value(args: &[String], name: &str) -> Result<Option<String>, String> {
     match args.iter().position(|a| a == name) {
@@ -38,7 +39,7 @@ fn run(args: &[String]) -> Result<(), String> {
     let known: &[&str] = match verb {
         Some("dist") => &[],
         Some("serve") => &["--port", "--no-build"],
-        Some("e2e") => &["--screenshots", "--no-build"],
+        Some("e2e") => &["--screenshots", "--cli", "--no-build"],
         _ => return Err(USAGE.into()),
     };
     let mut i = 0;
@@ -71,7 +72,14 @@ fn run(args: &[String]) -> Result<(), String> {
             let shots = flag_value(rest, "--screenshots")?
                 .map(PathBuf::from)
                 .unwrap_or_else(|| root.join("target/e2e"));
-            e2e::run(&root, &dist, &shots)
+            let cli = e2e::Cli { root: root.clone(), binary: flag_value(rest, "--cli")?.map(PathBuf::from) };
+            if let Some(exe) = cli.binary.as_ref().filter(|p| !p.is_file()) {
+                return Err(format!(
+                    "--cli {}: no such file (build it with `cargo build -p courtesy`)",
+                    exe.display()
+                ));
+            }
+            e2e::run(&cli, &dist, &shots)
         }
         _ => Ok(()),
     }

@@ -47,7 +47,7 @@ pub struct BenchArgs {
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
     /// Anticipatory cost estimator: `oracle` (exact; plans every task of each robot's
-    /// responsibilities).
+    /// responsibilities) or `learned` (each robot's shipped GNN, `models/<world>/<robot>.onnx`).
     #[arg(long, default_value = "oracle")]
     pub estimator: String,
     /// Most proxy tasks per step in focused sampling.

@@ -9,6 +9,7 @@ mod bench_cmd;
 mod bench_planner;
 mod datagen_cmd;
 mod load;
+mod model_cmd;
 mod plan_cmd;
 mod plot;
 mod simulate_cmd;
@@ -53,6 +54,9 @@ enum Command {
     /// Training data for a robot's learned estimator: scene graphs of states labelled with the
     /// oracle's anticipatory cost, as safetensors.
     Datagen(datagen_cmd::DatagenArgs),
+    /// Check a learned estimator's ONNX file as the planner will run it (tract): its metadata,
+    /// parity with PyTorch on its fixture, and optionally its throughput.
+    Model(model_cmd::ModelArgs),
 }
 
 /// Search options shared by commands that plan.
@@ -104,6 +108,7 @@ fn main() -> ExitCode {
         Command::Simulate(a) => simulate_cmd::run(a),
         Command::Bench(a) => bench_cmd::run(a),
         Command::Datagen(a) => datagen_cmd::run(a),
+        Command::Model(a) => model_cmd::run(a),
     };
     match result {
         Ok((out, code)) => {

@@ -31,9 +31,11 @@ pub struct SimulateArgs {
     /// The policy: `myopic`, `selfish` or `courteous`.
     #[arg(long, default_value = "myopic")]
     pub policy: String,
-    /// Anticipatory cost estimator of the selfish and courteous policies: `oracle`.
-    #[arg(long, default_value = "oracle")]
-    pub estimator: String,
+    /// Anticipatory cost estimator of the selfish and courteous policies: `oracle` (exact; the
+    /// default) or `learned` (the shipped GNNs). With `--scenario`, the scenario's own (`learned`
+    /// unless it says `est=oracle`) unless this is given.
+    #[arg(long)]
+    pub estimator: Option<String>,
     /// With an anticipatory policy, print after each step the candidate plans it weighed: the
     /// goal augmentation, plan cost, each robot's anticipatory cost, the total, the choice.
     #[arg(long)]
@@ -66,7 +68,7 @@ pub fn run(args: &SimulateArgs) -> Result<(String, i32), Failure> {
     if args.sequences > 1 {
         return summary(args, kind, &robots, objective);
     }
-    let mut policy = policy_for(objective, &world, &args.estimator)?;
+    let mut policy = policy_for(objective, &world, args.estimator())?;
     let result = simulate(&world, &robots, args.tasks_per_robot, policy.as_mut(), args.seed)
         .map_err(|e| Failure::input(e.to_string()))?;
     if args.json {
@@ -118,8 +120,12 @@ pub fn run(args: &SimulateArgs) -> Result<(String, i32), Failure> {
 
 /// `--scenario`: every policy through the scenario's tasks, as the web app steps them.
 fn replay(args: &SimulateArgs, text: &str) -> Result<(String, i32), Failure> {
-    let scenario = Scenario::decode(text).map_err(|e| Failure::input(e.to_string()))?;
-    let (_, steps) = Session::replay(&scenario, &POLICIES, &args.estimator, SamplingOptions::default())
+    let mut scenario = Scenario::decode(text).map_err(|e| Failure::input(e.to_string()))?;
+    if let Some(e) = &args.estimator {
+        check_estimator(e)?;
+        scenario.estimator = e.clone();
+    }
+    let (_, steps) = Session::replay(&scenario, &POLICIES, SamplingOptions::default())
         .map_err(|e| Failure::input(e.to_string()))?;
     let totals: Vec<f64> =
         (0..POLICIES.len()).map(|p| steps.iter().map(|s| s[p].record.cost).sum()).collect();
@@ -160,14 +166,24 @@ fn replay(args: &SimulateArgs, text: &str) -> Result<(String, i32), Failure> {
     Ok((out, 0))
 }
 
+fn check_estimator(name: &str) -> Result<(), Failure> {
+    if courtesy_core::session::ESTIMATORS.contains(&name) {
+        Ok(())
+    } else {
+        Err(Failure::input(format!("unknown estimator `{name}`: expected `oracle` or `learned`")))
+    }
+}
+
+impl SimulateArgs {
+    /// `--estimator`, `oracle` if not given.
+    fn estimator(&self) -> &str {
+        self.estimator.as_deref().unwrap_or("oracle")
+    }
+}
+
 /// The anticipatory objective `--policy` names (`None`: myopic), after checking `--estimator`.
 fn objective(args: &SimulateArgs) -> Result<Option<Objective>, Failure> {
-    if !courtesy_core::session::ESTIMATORS.contains(&args.estimator.as_str()) {
-        return Err(Failure::input(format!(
-            "unknown estimator `{}`: expected `oracle` or `learned`",
-            args.estimator
-        )));
-    }
+    check_estimator(args.estimator())?;
     match args.policy.as_str() {
         "myopic" => Ok(None),
         "selfish" => Ok(Some(Objective::Selfish)),
@@ -199,7 +215,7 @@ fn summary(
     let mut results = Vec::new();
     for seed in args.seed..args.seed + args.sequences {
         let world = World::generate(kind, seed);
-        let mut policy = policy_for(objective, &world, &args.estimator)?;
+        let mut policy = policy_for(objective, &world, args.estimator())?;
         let r = simulate(&world, robots, args.tasks_per_robot, policy.as_mut(), seed)
             .map_err(|e| Failure::input(e.to_string()))?;
         eprint!("\rsequence {}/{}", results.len() + 1, args.sequences);

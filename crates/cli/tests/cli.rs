@@ -439,3 +439,61 @@ fn datagen_writes_labelled_graphs_resumes_and_refuses_bad_settings() {
     assert!(stderr.contains("unknown robot `chef`"), "{stderr}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+fn model_file(world: &str, file: &str) -> String {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../models")
+        .join(world)
+        .join(file)
+        .display()
+        .to_string()
+}
+
+#[test]
+fn model_checks_parity_and_refuses_foreign_or_corrupt_files() {
+    let (code, stdout, stderr) =
+        run(&["model", "--world", "home", "--robot", "living", &model_file("home", "living.onnx")]);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    assert!(stdout.contains("max |tract - PyTorch|") && stdout.contains("tolerance 1e-4"), "{stdout}");
+    // Another robot's model, another robot's fixture, a file that is not ONNX.
+    let (code, _, stderr) =
+        run(&["model", "--world", "home", "--robot", "kitchen", &model_file("home", "living.onnx")]);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("made for robot `living`, not `kitchen`"), "{stderr}");
+    let (code, _, stderr) = run(&[
+        "model",
+        "--world",
+        "home",
+        "--robot",
+        "living",
+        &model_file("home", "living.onnx"),
+        "--parity",
+        &model_file("home", "kitchen.parity.json"),
+    ]);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("parity failed"), "{stderr}");
+    let corrupt = fixtures().join("models/corrupt.onnx").display().to_string();
+    let (code, _, stderr) = run(&["model", "--world", "home", "--robot", "living", &corrupt]);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("not a readable ONNX model"), "{stderr}");
+}
+
+#[test]
+fn simulate_scenario_uses_the_scenarios_estimator_unless_told() {
+    let text = "w=restaurant&s=2&r=cook.server&t=cook:make-oats;server:serve-food:table1";
+    let totals = |args: &[&str]| -> serde_json::Value {
+        let (code, stdout, stderr) = run(args);
+        assert_eq!(code, 0, "{stderr}");
+        serde_json::from_str::<serde_json::Value>(&stdout).unwrap()["totals"].clone()
+    };
+    let learned = totals(&["simulate", "--scenario", text, "--json"]);
+    let oracle = format!("{text}&est=oracle");
+    let told = totals(&["simulate", "--scenario", &oracle, "--estimator", "learned", "--json"]);
+    assert_eq!(learned, told);
+    let oracle_scenario = totals(&["simulate", "--scenario", &oracle, "--json"]);
+    let oracle_told = totals(&["simulate", "--scenario", text, "--estimator", "oracle", "--json"]);
+    assert_eq!(oracle_scenario, oracle_told);
+    let (code, _, stderr) = run(&["simulate", "--scenario", text, "--estimator", "psychic"]);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("unknown estimator `psychic`"), "{stderr}");
+}

@@ -6,7 +6,9 @@
 //! state is drawn the way the planner meets states: the world's objects randomly re-placed and
 //! re-dirtied (through [`crate::edit`], so only legal placements), a random subset of the robots
 //! present (always the labelled one), then a random number of tasks of the present robots
-//! planned myopically from there. Everything depends only on (seed, i).
+//! planned from there by a policy drawn from [`POLICY_MIX`] — myopic, selfish or courteous, the
+//! anticipatory ones with the shipped learned estimators (cheap, and the planner that will use
+//! the models is the one whose states they must know). Everything depends only on (seed, i).
 //!
 //! **Format** ([`encode`] / [`decode`]): [safetensors](https://huggingface.co/docs/safetensors)
 //! — an 8-byte little-endian header length, a JSON header, raw little-endian tensors — so that
@@ -44,6 +46,13 @@ pub const STATES_PER_WORLD: usize = 20;
 
 /// Most tasks planned after re-placing (0 to this many, uniformly).
 const MAX_TASKS: usize = 8;
+
+/// The policies that plan the tasks leading to a sample's state, one drawn uniformly per
+/// sample, with the estimator each uses. Myopic plans leave objects where the tasks put them;
+/// anticipatory ones leave them where the estimators thought best, which is where a courteous
+/// planner's candidates end.
+pub const POLICY_MIX: [(&str, &str); 3] =
+    [("myopic", "oracle"), ("selfish", "learned"), ("courteous", "learned")];
 
 /// One labelled state.
 #[derive(Debug, Clone, PartialEq)]
@@ -88,8 +97,9 @@ pub fn sample(
     if present.is_empty() {
         present.push(robot.to_string());
     }
+    let (policy, estimator) = POLICY_MIX[r.random_range(0..POLICY_MIX.len())];
     let mut session =
-        Session::new(world.clone(), present.clone(), &["myopic"], "oracle", SamplingOptions::default())?;
+        Session::new(world.clone(), present.clone(), &[policy], estimator, SamplingOptions::default())?;
     for _ in 0..r.random_range(0..=MAX_TASKS) {
         let who = &present[r.random_range(0..present.len())];
         let task = world.responsibilities(who)?.draw(r.random::<f64>()).clone();

@@ -54,7 +54,7 @@ pub enum CoreError {
         reason: String,
     },
     /// A learned model that cannot be used for a robot.
-    #[error("the learned model of `{robot}` {reason}")]
+    #[error("the learned model of `{robot}`: {reason}")]
     Model {
         /// The robot.
         robot: String,

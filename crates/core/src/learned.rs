@@ -17,7 +17,10 @@ use tract_onnx::prelude::*;
 
 type Plan = std::sync::Arc<TypedSimplePlan>;
 
-/// The models this program ships, by (world, robot).
+/// The models built into this program, by (world, robot): all of `models/` with the
+/// `shipped-models` feature (the default), none without it (the web app fetches its world's
+/// models instead of carrying both worlds' in its wasm module).
+#[cfg(feature = "shipped-models")]
 pub fn shipped_model(kind: WorldKind, robot: &str) -> Option<&'static [u8]> {
     Some(match (kind, robot) {
         (WorldKind::Restaurant, "cook") => include_bytes!("../../../models/restaurant/cook.onnx"),
@@ -29,9 +32,32 @@ pub fn shipped_model(kind: WorldKind, robot: &str) -> Option<&'static [u8]> {
     })
 }
 
+/// The models built into this program: none in this build (`shipped-models` is off).
+#[cfg(not(feature = "shipped-models"))]
+pub fn shipped_model(_kind: WorldKind, _robot: &str) -> Option<&'static [u8]> {
+    None
+}
+
+/// Where `robot`'s model of a `kind` world lives, relative to `models/` (and to the web app's
+/// root, which serves a copy of that folder).
+pub fn model_path(kind: WorldKind, robot: &str) -> String {
+    format!("models/{}/{robot}.onnx", kind.name())
+}
+
 /// One robot's model, ready to run.
+///
+/// tract's plan for concrete sizes runs 1.4-1.5x faster than its plan for symbolic ones
+/// (`courtesy model --throughput`: 1.6 against 2.3-2.5 ms for 12 graphs of 33 nodes), and a
+/// world's graphs all have one node count and a step a dozen candidates at most, so the model
+/// is kept typed but symbolic, and a plan is made (a few ms) and kept for each batch size and
+/// node count met.
 pub struct RobotModel {
-    plan: Plan,
+    /// The decluttered model with symbolic `batch` and `nodes`.
+    typed: TypedModel,
+    batch: Symbol,
+    nodes: Symbol,
+    /// Optimised plans by (batch, nodes).
+    plans: std::sync::Mutex<HashMap<(usize, usize), Plan>>,
     robot: String,
 }
 
@@ -73,14 +99,29 @@ impl RobotModel {
         }
         let (b, n) = (model.symbols.sym("batch"), model.symbols.sym("nodes"));
         let width = schema.width() as i64;
-        let plan = model
+        let typed = model
             .with_input_fact(0, f32::fact(&[b.to_dim(), n.to_dim(), width.to_dim()]).into())
             .and_then(|m| m.with_input_fact(1, f32::fact(&[b.to_dim(), n.to_dim(), n.to_dim()]).into()))
             .and_then(|m| m.with_input_fact(2, f32::fact(&[b.to_dim(), n.to_dim()]).into()))
-            .and_then(|m| m.into_optimized())
-            .and_then(|m| m.into_runnable())
+            .and_then(|m| m.into_typed())
+            .and_then(|m| m.into_decluttered())
             .map_err(|e| bad(format!("does not take x [batch, nodes, {width}], adj, mask: {e}")))?;
-        Ok(RobotModel { plan, robot: robot.to_string() })
+        Ok(RobotModel { typed, batch: b, nodes: n, plans: Default::default(), robot: robot.to_string() })
+    }
+
+    /// The optimised plan for `b` graphs of `n` nodes, made on first use.
+    fn plan(&self, b: usize, n: usize) -> TractResult<Plan> {
+        let mut plans = self.plans.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+        if let Some(p) = plans.get(&(b, n)) {
+            return Ok(p.clone());
+        }
+        let sizes = HashMap::from([
+            (self.batch.clone(), (b as i64).to_dim()),
+            (self.nodes.clone(), (n as i64).to_dim()),
+        ]);
+        let plan = self.typed.set_symbols(&sizes)?.into_optimized()?.into_runnable()?;
+        plans.insert((b, n), plan.clone());
+        Ok(plan)
     }
 
     /// `V_ap` in seconds for each padded graph: `x` [B, N, F], `adj` [B, N, N], `mask` [B, N].
@@ -88,19 +129,20 @@ impl RobotModel {
         &self,
         b: usize,
         n: usize,
-        x: Vec<f32>,
-        adj: Vec<f32>,
-        mask: Vec<f32>,
+        x: &[f32],
+        adj: &[f32],
+        mask: &[f32],
     ) -> Result<Vec<f32>, CoreError> {
         let bad = |e: TractError| CoreError::Model {
             robot: self.robot.clone(),
             reason: format!("running it failed: {e}"),
         };
         let width = FeatureSchema::shipped().width();
-        let x = Tensor::from_shape(&[b, n, width], &x).map_err(bad)?;
-        let adj = Tensor::from_shape(&[b, n, n], &adj).map_err(bad)?;
-        let mask = Tensor::from_shape(&[b, n], &mask).map_err(bad)?;
-        let out = self.plan.run(tvec!(x.into(), adj.into(), mask.into())).map_err(bad)?;
+        let x = Tensor::from_shape(&[b, n, width], x).map_err(bad)?;
+        let adj = Tensor::from_shape(&[b, n, n], adj).map_err(bad)?;
+        let mask = Tensor::from_shape(&[b, n], mask).map_err(bad)?;
+        let out =
+            self.plan(b, n).and_then(|p| p.run(tvec!(x.into(), adj.into(), mask.into()))).map_err(bad)?;
         let v = out[0].to_plain_array_view::<f32>().map_err(bad)?;
         Ok(v.iter().copied().collect())
     }
@@ -115,13 +157,25 @@ pub struct LearnedEstimator {
 impl LearnedEstimator {
     /// The estimator with this program's models for every robot of `world`.
     pub fn shipped(world: &World) -> Result<LearnedEstimator, CoreError> {
+        Self::from_models(world, &mut |robot| shipped_model(world.kind, robot).map(<[u8]>::to_vec))
+    }
+
+    /// The estimator with the model `model_bytes(robot)` gives for every robot of `world`
+    /// (`None`: there is none, which is an error naming the robot).
+    pub fn from_models(
+        world: &World,
+        model_bytes: &mut dyn FnMut(&str) -> Option<Vec<u8>>,
+    ) -> Result<LearnedEstimator, CoreError> {
         let mut models = HashMap::new();
         for id in world.robot_ids() {
-            let bytes = shipped_model(world.kind, &id).ok_or_else(|| CoreError::Model {
+            let bytes = model_bytes(&id).ok_or_else(|| CoreError::Model {
                 robot: id.clone(),
-                reason: "no model ships for it".into(),
+                reason: format!(
+                    "not in this build and not given (it would be {})",
+                    model_path(world.kind, &id)
+                ),
             })?;
-            models.insert(id.clone(), RobotModel::from_bytes(world.kind, &id, bytes)?);
+            models.insert(id.clone(), RobotModel::from_bytes(world.kind, &id, &bytes)?);
         }
         Ok(LearnedEstimator { world: world.clone(), models })
     }
@@ -155,7 +209,7 @@ impl Estimator for LearnedEstimator {
                 world: self.world.kind.name().to_string(),
                 known: self.world.robot_ids().join(", "),
             })?;
-            per_robot.push(model.run(b, n, x.clone(), adj.clone(), mask.clone())?);
+            per_robot.push(model.run(b, n, &x, &adj, &mask)?);
         }
         // Estimators speak in tenths of a second, as the domains' costs do.
         Ok((0..b).map(|i| per_robot.iter().map(|v| f64::from(v[i]) * 10.0).collect()).collect())

@@ -3,10 +3,14 @@
 //! URL fragment, so a link (or `courtesy simulate --scenario`) replays it exactly:
 //!
 //! `w=restaurant&s=3&r=cook.server.cleaner&e=mvo:pan1:sink;set:pan1:dirty:1&t=cook:make-pasta;server:serve-food:table1`
+//!
+//! and `&est=oracle` when the anticipatory policies use the exact estimator instead of the
+//! learned one (the default).
 
 use crate::edit::{apply_all, Edit};
 use crate::error::CoreError;
 use crate::gen::rng;
+use crate::session::ESTIMATORS;
 use crate::task::Task;
 use crate::world::{World, WorldKind};
 use rand::Rng;
@@ -25,13 +29,25 @@ pub struct Scenario {
     pub robots: Vec<String>,
     /// The tasks given, in order.
     pub tasks: Vec<Task>,
+    /// The anticipatory policies' estimator, from [`ESTIMATORS`].
+    pub estimator: String,
 }
+
+/// The estimator a scenario uses unless it says otherwise.
+pub const DEFAULT_ESTIMATOR: &str = "learned";
 
 impl Scenario {
     /// The generated world of `kind` for `seed`, unedited, with every robot present and no tasks.
     pub fn new(kind: WorldKind, seed: u64) -> Scenario {
         let robots = World::generate(kind, seed).robot_ids();
-        Scenario { kind, seed, edits: Vec::new(), robots, tasks: Vec::new() }
+        Scenario {
+            kind,
+            seed,
+            edits: Vec::new(),
+            robots,
+            tasks: Vec::new(),
+            estimator: DEFAULT_ESTIMATOR.into(),
+        }
     }
 
     /// The edited world. An edit that fails is named by its position.
@@ -87,6 +103,9 @@ impl Scenario {
         if !tasks.is_empty() {
             out.push_str(&format!("&t={}", tasks.join(";")));
         }
+        if self.estimator != DEFAULT_ESTIMATOR {
+            out.push_str(&format!("&est={}", self.estimator));
+        }
         out
     }
 
@@ -100,6 +119,7 @@ impl Scenario {
         };
         let (mut kind, mut seed, mut robots, mut edits, mut tasks) =
             (None, None, None, Vec::new(), Vec::new());
+        let mut estimator = DEFAULT_ESTIMATOR.to_string();
         for pair in text.split('&').filter(|p| !p.is_empty()) {
             let (key, value) = pair.split_once('=').ok_or_else(|| bad(pair, "expected key=value"))?;
             match key {
@@ -124,7 +144,18 @@ impl Scenario {
                         .map(parse_task)
                         .collect::<Result<_, _>>()?
                 }
-                _ => return Err(bad(pair, "keys are w (world), s (seed), r (robots), e (edits), t (tasks)")),
+                "est" => {
+                    if !ESTIMATORS.contains(&value) {
+                        return Err(bad(pair, "the estimator is `learned` or `oracle`"));
+                    }
+                    estimator = value.to_string()
+                }
+                _ => {
+                    return Err(bad(
+                        pair,
+                        "keys are w (world), s (seed), r (robots), e (edits), t (tasks), est (estimator)",
+                    ))
+                }
             }
         }
         let kind = kind.ok_or_else(|| bad(text, "no world: add w=restaurant or w=home"))?;
@@ -133,7 +164,7 @@ impl Scenario {
             Some(r) => r,
             None => World::generate(kind, seed).robot_ids(),
         };
-        Ok(Scenario { kind, seed, edits, robots, tasks })
+        Ok(Scenario { kind, seed, edits, robots, tasks, estimator })
     }
 }
 
@@ -177,8 +208,11 @@ mod tests {
         );
         assert_eq!(s.encode(), text);
         assert_eq!(Scenario::decode(&format!("#{text}")).unwrap(), s);
-        let s = Scenario::decode("w=home&s=2").unwrap();
+        assert_eq!(s.estimator, "learned");
+        let s = Scenario::decode("w=home&s=2&est=oracle").unwrap();
         assert_eq!(s.robots, ["kitchen", "living"]);
+        assert_eq!(s.estimator, "oracle");
+        assert_eq!(s.encode(), "w=home&s=2&r=kitchen.living&est=oracle");
         assert_eq!(Scenario::decode(&s.encode()).unwrap(), s);
     }
 
@@ -191,6 +225,7 @@ mod tests {
             ("w=home&s=1&q=2", "keys are w"),
             ("w=home&s=1&t=kitchen", "a task is robot:task"),
             ("w=home&s=1&e=zap:x", "edits start with"),
+            ("w=home&s=1&est=psychic", "the estimator is `learned` or `oracle`"),
         ] {
             let err = Scenario::decode(text).unwrap_err().to_string();
             assert!(err.contains(says), "{text}: {err}");

@@ -43,6 +43,9 @@ struct Track {
     states: Vec<State>,
 }
 
+/// Builds a session's estimator for its world (see [`Session::with_estimator`]).
+pub type MakeEstimator<'a> = dyn FnMut(&World) -> Result<Box<dyn Estimator>, CoreError> + 'a;
+
 /// The policies' worlds of one session.
 pub struct Session {
     world: World,
@@ -59,6 +62,19 @@ impl Session {
         present: Vec<String>,
         policies: &[&str],
         estimator: &str,
+        sampling: SamplingOptions,
+    ) -> Result<Session, CoreError> {
+        Self::with_estimator(world, present, policies, &mut |w| estimator_named(estimator, w), sampling)
+    }
+
+    /// As [`Session::new`], the anticipatory policies estimating with what `make_estimator`
+    /// builds for the world (called once, and only if such a policy is asked for): the web app
+    /// builds the learned estimator from models it fetched.
+    pub fn with_estimator(
+        world: World,
+        present: Vec<String>,
+        policies: &[&str],
+        make_estimator: &mut MakeEstimator<'_>,
         sampling: SamplingOptions,
     ) -> Result<Session, CoreError> {
         if present.is_empty() {
@@ -79,7 +95,7 @@ impl Session {
                     let objective = if name == "selfish" { Objective::Selfish } else { Objective::Courteous };
                     let estimator = match &shared {
                         Some(e) => e.clone(),
-                        None => shared.insert(Shared::new(estimator_named(estimator, &world)?)).clone(),
+                        None => shared.insert(Shared::new(make_estimator(&world)?)).clone(),
                     };
                     Box::new(Anticipatory::new(objective, Box::new(estimator), sampling.clone()))
                 }
@@ -94,12 +110,12 @@ impl Session {
     pub fn replay(
         scenario: &Scenario,
         policies: &[&str],
-        estimator: &str,
         sampling: SamplingOptions,
     ) -> Result<(Session, Vec<Vec<StepView>>), CoreError> {
         let world = scenario.world()?;
         scenario.check(&world)?;
-        let mut session = Session::new(world, scenario.robots.clone(), policies, estimator, sampling)?;
+        let mut session =
+            Session::new(world, scenario.robots.clone(), policies, &scenario.estimator, sampling)?;
         let steps = scenario.tasks.iter().map(|t| session.step(t)).collect::<Result<Vec<_>, _>>()?;
         Ok((session, steps))
     }
@@ -236,10 +252,10 @@ mod tests {
     #[test]
     fn a_session_replays_the_same_from_its_scenario() {
         let text =
-            "w=restaurant&s=2&r=cook.server&t=cook:make-oats;server:serve-food:table1;cook:make-coffee";
+            "w=restaurant&s=2&r=cook.server&t=cook:make-oats;server:serve-food:table1;cook:make-coffee&est=oracle";
         let scenario = Scenario::decode(text).unwrap();
-        let (_, a) = Session::replay(&scenario, &POLICIES, "oracle", SamplingOptions::default()).unwrap();
-        let (_, b) = Session::replay(&scenario, &POLICIES, "oracle", SamplingOptions::default()).unwrap();
+        let (_, a) = Session::replay(&scenario, &POLICIES, SamplingOptions::default()).unwrap();
+        let (_, b) = Session::replay(&scenario, &POLICIES, SamplingOptions::default()).unwrap();
         let key = |steps: &[Vec<StepView>]| -> Vec<(String, f64, Vec<String>)> {
             steps.iter().flatten().map(|v| (v.policy.clone(), v.record.cost, v.record.plan.clone())).collect()
         };

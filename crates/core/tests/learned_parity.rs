@@ -31,7 +31,13 @@ fn tract_reproduces_pytorch_on_the_fixture_graphs() {
             fixture["shape"].as_array().unwrap().iter().map(|x| x.as_u64().unwrap() as usize).collect();
         let model = RobotModel::from_bytes(kind, robot, shipped_model(kind, robot).unwrap()).unwrap();
         let got = model
-            .run(shape[0], shape[1], floats(&fixture, "x"), floats(&fixture, "adj"), floats(&fixture, "mask"))
+            .run(
+                shape[0],
+                shape[1],
+                &floats(&fixture, "x"),
+                &floats(&fixture, "adj"),
+                &floats(&fixture, "mask"),
+            )
             .unwrap();
         let want = floats(&fixture, "value");
         assert_eq!(got.len(), want.len());

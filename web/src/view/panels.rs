@@ -27,7 +27,7 @@ pub fn header(model: &Model, link: &Scope<App>) -> Html {
         Msg::SetKind(if select_value(e) == "home" { WorldKind::Home } else { WorldKind::Restaurant })
     });
     let estimators = ESTIMATORS.iter().map(|e| {
-        html! { <option value={*e} selected={model.estimator == *e}>{ if *e == "oracle" { "oracle (exact)" } else { "learned (GNN)" } }</option> }
+        html! { <option value={*e} selected={model.scenario.estimator == *e}>{ if *e == "oracle" { "oracle (exact)" } else { "learned (GNN)" } }</option> }
     });
     html! {
         <header>
