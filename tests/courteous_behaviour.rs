@@ -4,29 +4,14 @@
 //! (so that the first task is not the last one, which is planned myopically).
 
 use courtesy_core::{
-    run_sequence, Anticipatory, Myopic, Objective, OracleEstimator, Policy, SamplingOptions, SequenceResult,
-    Task, World, WorldKind,
+    run_sequence, EstimatorKind, PolicyKind, SamplingOptions, SequenceResult, Task, World, WorldKind,
 };
 
-fn policy(world: &World, objective: Option<Objective>) -> Box<dyn Policy> {
-    match objective {
-        None => Box::new(Myopic),
-        Some(o) => Box::new(Anticipatory::new(
-            o,
-            Box::new(OracleEstimator::new(world).unwrap()),
-            SamplingOptions::default(),
-        )),
-    }
-}
-
-fn first_step(
-    world: &World,
-    robots: &[&str],
-    tasks: &[Task],
-    objective: Option<Objective>,
-) -> SequenceResult {
+fn first_step(world: &World, robots: &[&str], tasks: &[Task], policy: PolicyKind) -> SequenceResult {
     let robots: Vec<String> = robots.iter().map(|r| r.to_string()).collect();
-    run_sequence(world, &robots, tasks, policy(world, objective).as_mut(), world.seed).unwrap()
+    let mut policy =
+        policy.build(|| EstimatorKind::Oracle.build(world), &SamplingOptions::default()).unwrap();
+    run_sequence(world, &robots, tasks, policy.as_mut(), world.seed).unwrap()
 }
 
 /// Where `item` is at the end of `plan`, if the plan places it.
@@ -48,7 +33,7 @@ const SEEDS: std::ops::Range<u64> = 0..12;
 
 /// Where the cook leaves the pan it cooked in, under each of myopic and courteous planning.
 fn pan_places(world: &World, robots: &[&str], tasks: &[Task]) -> [Option<String>; 2] {
-    [None, Some(Objective::Courteous)].map(|o| {
+    [PolicyKind::Myopic, PolicyKind::Courteous].map(|o| {
         let r = first_step(world, robots, tasks, o);
         let plan = &r.steps[0].plan;
         let pan = cooked_pan(plan).expect("the cook cooks");
@@ -106,8 +91,8 @@ fn a_cook_alone_plans_the_same_courteously_as_selfishly() {
     for seed in 0..3 {
         let world = World::generate(WorldKind::Restaurant, seed);
         let tasks = courtesy_core::draw_sequence(&world, &["cook".to_string()], 6, seed).unwrap();
-        let selfish = first_step(&world, &["cook"], &tasks, Some(Objective::Selfish));
-        let courteous = first_step(&world, &["cook"], &tasks, Some(Objective::Courteous));
+        let selfish = first_step(&world, &["cook"], &tasks, PolicyKind::Selfish);
+        let courteous = first_step(&world, &["cook"], &tasks, PolicyKind::Courteous);
         assert_eq!(
             selfish.steps.iter().map(|s| &s.plan).collect::<Vec<_>>(),
             courteous.steps.iter().map(|s| &s.plan).collect::<Vec<_>>(),
@@ -121,7 +106,7 @@ fn a_cook_alone_plans_the_same_courteously_as_selfishly() {
 fn the_last_task_of_a_sequence_is_planned_myopically() {
     let world = World::generate(WorldKind::Restaurant, 0);
     let tasks = [world.task("cook", "make-oats", &[]).unwrap()];
-    let myopic = first_step(&world, &["cook", "server"], &tasks, None);
-    let courteous = first_step(&world, &["cook", "server"], &tasks, Some(Objective::Courteous));
+    let myopic = first_step(&world, &["cook", "server"], &tasks, PolicyKind::Myopic);
+    let courteous = first_step(&world, &["cook", "server"], &tasks, PolicyKind::Courteous);
     assert_eq!(myopic.steps[0].plan, courteous.steps[0].plan);
 }

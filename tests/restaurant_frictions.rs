@@ -2,7 +2,7 @@
 //! where another robot cannot reach them cost a `help` call, and the myopic baseline leaves
 //! them there. If these tests fail, the domain lost the frictions the paper is about.
 
-use courtesy_core::policy::plan_task;
+use courtesy_core::planning::plan_task;
 use courtesy_core::{simulate, Myopic, World, WorldKind};
 use courtesy_pddl::{parse_domain, parse_problem};
 use courtesy_planner::Grounded;

@@ -1,7 +1,7 @@
 //! The worlds: many distinct layouts from seeds, every task solvable where a sequence starts,
 //! PDDL export equivalent to the direct grounding, reproducible sequences.
 
-use courtesy_core::policy::plan_task;
+use courtesy_core::planning::plan_task;
 use courtesy_core::{draw_sequence, simulate, Myopic, Task, World, WorldKind};
 use courtesy_pddl::{parse_domain, parse_problem, Source};
 use courtesy_planner::{Grounded, State};
@@ -22,7 +22,11 @@ fn a_thousand_seeds_give_a_thousand_different_worlds() {
 }
 
 /// The shortest walk from `a` to `b` through some door (sampled every 5 cm), in metres.
-fn via_a_door(w: &World, a: courtesy_core::layout::Point, b: courtesy_core::layout::Point) -> f64 {
+fn via_a_door(
+    w: &World,
+    a: courtesy_core::world::layout::Point,
+    b: courtesy_core::world::layout::Point,
+) -> f64 {
     let mut best = f64::INFINITY;
     for d in &w.layout.doors {
         for k in 0..=20 {

@@ -2,10 +2,11 @@
 //! with [`Response`]s. It runs in a web worker (see [`crate::worker`]) so that planning never
 //! freezes the page; it knows nothing of the DOM, so tests drive it directly.
 
-use courtesy_core::learned::{shipped_model, LearnedEstimator};
-use courtesy_core::session::{StepView, POLICIES};
+use courtesy_core::anticipatory_cost::learned::{shipped_model, LearnedEstimator};
+use courtesy_core::planning::unsolvable_tasks;
+use courtesy_core::run::session::StepView;
 use courtesy_core::{
-    edit, estimator_named, Estimator, SamplingOptions, Scenario, Session, Task, World, WorldKind,
+    Estimator, EstimatorKind, PolicyKind, SamplingOptions, Scenario, Session, Task, World, WorldKind,
 };
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, HashMap};
@@ -31,10 +32,10 @@ pub enum Request {
         /// The scenario.
         scenario: Scenario,
     },
-    /// The PDDL of `task` from the current state of policy `track`.
+    /// The PDDL of `task` from the current state of `policy`'s world.
     Export {
-        /// Index into [`POLICIES`].
-        track: usize,
+        /// The policy whose world it is.
+        policy: PolicyKind,
         /// The task.
         task: Task,
     },
@@ -53,7 +54,7 @@ pub enum Response {
         /// The step.
         step: usize,
         /// The policy just finished.
-        policy: String,
+        policy: PolicyKind,
         /// Policies done so far.
         done: usize,
         /// Policies in all.
@@ -63,7 +64,7 @@ pub enum Response {
     Stepped {
         /// Its task.
         task: Task,
-        /// One per policy, in the order of [`POLICIES`].
+        /// One per policy, in the order of [`PolicyKind::ALL`].
         views: Vec<StepView>,
         /// Wall time of the whole step, milliseconds.
         ms: f64,
@@ -113,8 +114,10 @@ impl Engine {
         let Request::Load { scenario } = request else { return None };
         let robots = World::generate(scenario.kind, scenario.seed).robot_ids();
         let built_in = robots.iter().all(|r| shipped_model(scenario.kind, r).is_some());
-        (scenario.estimator == "learned" && !built_in && !self.models.contains_key(&scenario.kind))
-            .then_some((scenario.kind, robots))
+        (scenario.estimator == EstimatorKind::Learned
+            && !built_in
+            && !self.models.contains_key(&scenario.kind))
+        .then_some((scenario.kind, robots))
     }
 
     /// Gives the engine `kind`'s learned models (or the reason there are none, which a
@@ -123,17 +126,21 @@ impl Engine {
         self.models.insert(kind, models);
     }
 
-    /// The estimator called `name` for `world`: the learned one from the models given, if any.
-    fn estimator(&self, name: &str, world: &World) -> Result<Box<dyn Estimator>, courtesy_core::CoreError> {
-        match (name, self.models.get(&world.kind)) {
-            ("learned", Some(Ok(models))) => {
+    /// The estimator `kind` for `world`: the learned one from the models given, if any.
+    fn estimator(
+        &self,
+        kind: EstimatorKind,
+        world: &World,
+    ) -> Result<Box<dyn Estimator>, courtesy_core::CoreError> {
+        match (kind, self.models.get(&world.kind)) {
+            (EstimatorKind::Learned, Some(Ok(models))) => {
                 Ok(Box::new(LearnedEstimator::from_models(world, &mut |r| models.get(r).cloned())?))
             }
-            ("learned", Some(Err(why))) => Err(courtesy_core::CoreError::Model {
+            (EstimatorKind::Learned, Some(Err(why))) => Err(courtesy_core::CoreError::Model {
                 robot: world.robot_ids().join(", "),
                 reason: why.clone(),
             }),
-            _ => estimator_named(name, world),
+            _ => kind.build(world),
         }
     }
 
@@ -154,8 +161,8 @@ impl Engine {
                 let session = Session::with_estimator(
                     world,
                     scenario.robots.clone(),
-                    &POLICIES,
-                    &mut |w| self.estimator(&scenario.estimator, w),
+                    &PolicyKind::ALL,
+                    &mut |w| self.estimator(scenario.estimator, w),
                     SamplingOptions::default(),
                 )
                 .map_err(text)?;
@@ -173,14 +180,15 @@ impl Engine {
             }
             Request::Check { scenario } => {
                 let world = scenario.world().map_err(text)?;
-                let unsolvable = edit::unsolvable_tasks(&world, &scenario.robots).map_err(text)?;
+                let unsolvable = unsolvable_tasks(&world, &scenario.robots).map_err(text)?;
                 let unsolvable = unsolvable.iter().map(|t| format!("{}: {t}", t.robot)).collect();
                 out(Response::Checked { scenario: scenario.encode(), unsolvable });
             }
-            Request::Export { track, task } => {
+            Request::Export { policy, task } => {
                 let session = self.session.as_ref().ok_or("no session is loaded")?;
                 let domain = session.world().kind.domain_text().to_string();
-                let problem = session.problem_text(track, &task).map_err(text)?;
+                let problem =
+                    session.problem_text(session.track(policy).map_err(text)?, &task).map_err(text)?;
                 out(Response::Exported { domain, problem });
             }
         }
@@ -195,7 +203,7 @@ impl Engine {
         let mut views = Vec::with_capacity(of);
         for i in 0..of {
             let v = session.step_track(i, task).map_err(|e| e.to_string())?;
-            out(Response::Progress { step, policy: v.policy.clone(), done: i + 1, of });
+            out(Response::Progress { step, policy: v.policy, done: i + 1, of });
             views.push(v);
         }
         out(Response::Stepped { task: task.clone(), views, ms: web_time_now() - clock });
@@ -225,13 +233,16 @@ mod tests {
     #[test]
     fn a_step_reports_progress_per_policy_then_the_plans() {
         let mut e = Engine::default();
-        let scenario = Scenario { estimator: "oracle".into(), ..Scenario::new(WorldKind::Restaurant, 4) };
+        let scenario =
+            Scenario { estimator: EstimatorKind::Oracle, ..Scenario::new(WorldKind::Restaurant, 4) };
         let got = run(&mut e, Request::Load { scenario: scenario.clone() });
         assert_eq!(got, vec![Response::Loaded { steps: 0 }]);
         let task = Task { robot: "cook".into(), id: "make-oats".into(), args: vec![] };
         let got = run(&mut e, Request::Step { task });
         assert_eq!(got.len(), 4);
-        assert!(matches!(&got[0], Response::Progress { policy, done: 1, of: 3, .. } if policy == "myopic"));
+        assert!(
+            matches!(&got[0], Response::Progress { policy, done: 1, of: 3, .. } if *policy == PolicyKind::Myopic)
+        );
         let Response::Stepped { views, .. } = &got[3] else { panic!("{:?}", got[3]) };
         assert_eq!(views.len(), 3);
         // What crosses to the page reads back as it was sent (the candidates' raw states stay
@@ -255,11 +266,6 @@ mod tests {
         scenario.robots = vec!["chef".into()];
         let got = run(&mut e, Request::Load { scenario });
         assert!(matches!(&got[0], Response::Failed { error } if error.contains("unknown robot `chef`")));
-        let scenario = Scenario { estimator: "psychic".into(), ..Scenario::new(WorldKind::Restaurant, 4) };
-        let got = run(&mut e, Request::Load { scenario });
-        assert!(
-            matches!(&got[0], Response::Failed { error } if error.contains("unknown estimator `psychic`"))
-        );
     }
 
     #[test]
@@ -299,7 +305,7 @@ mod tests {
         let scenario = Scenario::new(WorldKind::Home, 1);
         run(&mut e, Request::Load { scenario });
         let task = Task { robot: "kitchen".into(), id: "clear-counter".into(), args: vec![] };
-        let got = run(&mut e, Request::Export { track: 2, task });
+        let got = run(&mut e, Request::Export { policy: PolicyKind::Courteous, task });
         let Response::Exported { domain, problem } = &got[0] else { panic!("{got:?}") };
         assert!(domain.contains("(define (domain"));
         assert!(problem.contains("(:goal") && problem.contains("(acting kitchen)"));

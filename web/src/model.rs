@@ -3,10 +3,11 @@
 //! engine, a new URL, a file to download. Nothing here touches the DOM, so it is tested natively.
 
 use crate::engine::{Request, Response};
-use courtesy_core::edit::{self, Edit};
-use courtesy_core::layout::Point;
-use courtesy_core::session::{StepView, ESTIMATORS, POLICIES};
-use courtesy_core::{Scenario, Task, World, WorldKind};
+use courtesy_core::cost::tenths;
+use courtesy_core::run::session::StepView;
+use courtesy_core::world::edit::{self, Edit};
+use courtesy_core::world::layout::Point;
+use courtesy_core::{EstimatorKind, PolicyKind, Scenario, Task, World, WorldKind};
 use std::rc::Rc;
 
 /// What the user has picked on the map.
@@ -34,10 +35,17 @@ pub enum Notice {
 pub struct StepEntry {
     /// The task.
     pub task: Task,
-    /// One view per policy, in the order of [`POLICIES`].
+    /// One view per policy, in the order of [`PolicyKind::ALL`].
     pub views: Vec<StepView>,
     /// Wall time of the step in the engine, milliseconds.
     pub ms: f64,
+}
+
+impl StepEntry {
+    /// `policy`'s view of the step (the engine plans every step with every policy).
+    pub fn view(&self, policy: PolicyKind) -> &StepView {
+        self.views.iter().find(|v| v.policy == policy).expect("every policy plans every step")
+    }
 }
 
 /// Planning under way.
@@ -63,7 +71,7 @@ pub struct Model {
     /// What is selected on the map.
     pub selection: Option<Selection>,
     /// Which policy's world the map shows.
-    pub view_policy: usize,
+    pub view_policy: PolicyKind,
     /// The courteous candidate of the last step whose terminal state the map shows instead.
     pub hover: Option<usize>,
     /// The animation frame (action index) of the last step on the map.
@@ -145,7 +153,7 @@ pub enum Msg {
     /// Forget every step.
     Reset,
     /// Show this policy's world.
-    ViewPolicy(usize),
+    ViewPolicy(PolicyKind),
     /// Show a candidate's terminal state (or stop).
     Hover(Option<usize>),
     /// Animate the last step's plan.
@@ -182,9 +190,6 @@ pub enum Effect {
     StopTimer,
 }
 
-/// The courteous policy's place in [`POLICIES`] (its candidates fill "why this plan").
-pub const COURTEOUS: usize = 2;
-
 /// Largest N of "Run N steps".
 pub const MAX_RUN: usize = 100;
 /// Keyboard moves of a fixture, metres (with Shift: five times as far).
@@ -220,7 +225,7 @@ impl Model {
             world,
             steps: Vec::new(),
             selection: None,
-            view_policy: COURTEOUS,
+            view_policy: PolicyKind::Courteous,
             hover: None,
             frame: None,
             notice: None,
@@ -243,7 +248,7 @@ impl Model {
         self.frame = None;
         self.queued = 0;
         self.loading += 1;
-        self.busy = Some(Busy { label: "loading the world".into(), done: 0, of: POLICIES.len() });
+        self.busy = Some(Busy { label: "loading the world".into(), done: 0, of: PolicyKind::ALL.len() });
         let mut base = self.scenario.clone();
         base.tasks.clear();
         vec![
@@ -257,11 +262,12 @@ impl Model {
     /// the current state of the policy on view (the initial state before any step).
     pub fn shown_facts(&self) -> Vec<String> {
         if let Some(last) = self.steps.last() {
-            let courteous = &last.views[COURTEOUS];
+            // The courteous policy's candidates fill "why this plan".
+            let courteous = last.view(PolicyKind::Courteous);
             if let Some(end) = self.hover.and_then(|h| courteous.candidate_ends.get(h)) {
                 return end.clone();
             }
-            let v = &last.views[self.view_policy];
+            let v = last.view(self.view_policy);
             let i = self.frame.unwrap_or(usize::MAX).min(v.trajectory.len() - 1);
             return v.trajectory[i].clone();
         }
@@ -277,12 +283,15 @@ impl Model {
 
     /// Each policy's cost over the steps so far.
     pub fn totals(&self) -> Vec<f64> {
-        (0..POLICIES.len()).map(|p| self.steps.iter().map(|s| s.views[p].record.cost).sum()).collect()
+        PolicyKind::ALL.iter().map(|&p| self.steps.iter().map(|s| s.view(p).record.cost).sum()).collect()
     }
 
     /// Each policy's help calls so far.
     pub fn help_calls(&self) -> Vec<usize> {
-        (0..POLICIES.len()).map(|p| self.steps.iter().map(|s| s.views[p].record.help_calls).sum()).collect()
+        PolicyKind::ALL
+            .iter()
+            .map(|&p| self.steps.iter().map(|s| s.view(p).record.help_calls).sum())
+            .collect()
     }
 
     /// Whether a step is being planned (loading a world is quick, and edits may queue behind it).
@@ -314,10 +323,10 @@ impl Model {
                 let seed = self.scenario.seed.wrapping_add(1);
                 self.replace(self.fresh(self.scenario.kind, seed))
             }
-            Msg::SetEstimator(e) => {
-                if !ESTIMATORS.contains(&e.as_str()) {
-                    return self.error(format!("There is no `{e}` estimator: choose oracle or learned"));
-                }
+            Msg::SetEstimator(name) => {
+                let Ok(e) = name.parse::<EstimatorKind>() else {
+                    return self.error(format!("There is no `{name}` estimator: choose oracle or learned"));
+                };
                 if self.planning() {
                     return self.error("Wait: planning is under way".into());
                 }
@@ -428,7 +437,7 @@ impl Model {
                 self.reload()
             }
             Msg::ViewPolicy(p) => {
-                self.view_policy = p.min(POLICIES.len() - 1);
+                self.view_policy = p;
                 self.hover = None;
                 Vec::new()
             }
@@ -445,7 +454,7 @@ impl Model {
                 vec![Effect::StartTimer]
             }
             Msg::Tick => {
-                let len = self.steps.last().map_or(0, |s| s.views[self.view_policy].trajectory.len());
+                let len = self.steps.last().map_or(0, |s| s.view(self.view_policy).trajectory.len());
                 match self.frame {
                     Some(f) if f + 1 < len => {
                         self.frame = Some(f + 1);
@@ -459,7 +468,7 @@ impl Model {
             }
             Msg::ExportPddl => match self.next_tasks().get(self.next.1) {
                 Some((task, _)) if self.busy.is_none() => {
-                    vec![Effect::Send(Request::Export { track: self.view_policy, task: task.clone() })]
+                    vec![Effect::Send(Request::Export { policy: self.view_policy, task: task.clone() })]
                 }
                 Some(_) => self.error("Wait: planning is under way".into()),
                 None => self.error("Choose the task to export first".into()),
@@ -469,7 +478,7 @@ impl Model {
                     .views
                     .iter()
                     .map(|v| Effect::Download {
-                        name: format!("step{}-{}.plan", last.views[0].record.step, v.policy),
+                        name: format!("step{}-{}.plan", v.record.step, v.policy),
                         text: ipc_plan(v),
                     })
                     .collect(),
@@ -490,7 +499,7 @@ impl Model {
 
     /// The generated world of `kind` and `seed`, unedited, keeping the estimator chosen.
     fn fresh(&self, kind: WorldKind, seed: u64) -> Scenario {
-        Scenario { estimator: self.scenario.estimator.clone(), ..Scenario::new(kind, seed) }
+        Scenario { estimator: self.scenario.estimator, ..Scenario::new(kind, seed) }
     }
 
     fn replace(&mut self, scenario: Scenario) -> Vec<Effect> {
@@ -627,7 +636,7 @@ impl Model {
         self.busy = Some(Busy {
             label: format!("step {}: {}: {task}", self.steps.len() + 1, task.robot),
             done: 0,
-            of: POLICIES.len(),
+            of: PolicyKind::ALL.len(),
         });
         vec![Effect::Send(Request::Step { task })]
     }
@@ -711,7 +720,7 @@ pub fn ipc_plan(v: &StepView) -> String {
         out.push_str(a);
         out.push('\n');
     }
-    out.push_str(&format!("; cost = {} (general cost)\n", (r.cost * 10.0).round() as u64));
+    out.push_str(&format!("; cost = {} (general cost)\n", tenths(r.cost).round() as u64));
     out
 }
 
@@ -789,7 +798,7 @@ mod tests {
         settle(&mut m, &mut e, effects);
         assert_eq!(m.steps.iter().map(|s| s.task.clone()).collect::<Vec<_>>(), tasks);
         let (oracle, _) = start(&m.scenario.encode());
-        assert_eq!(oracle.scenario.estimator, "oracle");
+        assert_eq!(oracle.scenario.estimator, EstimatorKind::Oracle);
         assert_eq!(oracle.totals(), m.totals());
     }
 
@@ -873,7 +882,7 @@ mod tests {
         m.update(Msg::SetRunCount("1000".into()));
         assert!(matches!(&m.notice, Some(Notice::Error(t)) if t.contains("between 1 and")));
         m.update(Msg::SetEstimator("psychic".into()));
-        assert_eq!(m.scenario.estimator, "learned");
+        assert_eq!(m.scenario.estimator, EstimatorKind::Learned);
         assert!(matches!(&m.notice, Some(Notice::Error(t)) if t.contains("no `psychic` estimator")));
     }
 
@@ -892,7 +901,7 @@ mod tests {
         assert_eq!(files.len(), 3);
         let Effect::Download { name, text } = &files[2] else { panic!() };
         assert_eq!(name, "step1-courteous.plan");
-        let cost = (m.steps[0].views[2].record.cost * 10.0).round() as u64;
+        let cost = tenths(m.steps[0].view(PolicyKind::Courteous).record.cost).round() as u64;
         assert!(text.lines().nth(1).unwrap().starts_with('('), "{text}");
         assert!(text.ends_with(&format!("; cost = {cost} (general cost)\n")), "{text}");
         m.update(Msg::ChooseRobot("server".into()));

@@ -7,7 +7,7 @@
 //! that arrive meanwhile wait, so they are still answered in order.
 
 use crate::engine::{Engine, FetchedModels, Request, Response};
-use courtesy_core::learned::model_path;
+use courtesy_core::anticipatory_cost::learned::model_path;
 use courtesy_core::WorldKind;
 use std::cell::RefCell;
 use std::collections::{BTreeMap, VecDeque};

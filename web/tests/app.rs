@@ -4,8 +4,7 @@
 
 #![cfg(target_arch = "wasm32")]
 
-use courtesy_core::session::POLICIES;
-use courtesy_core::{SamplingOptions, Scenario, Session, Task, WorldKind};
+use courtesy_core::{EstimatorKind, PolicyKind, SamplingOptions, Scenario, Session, Task, WorldKind};
 use courtesy_web::app::{App, AppProps, EngineKind};
 use gloo_timers::future::TimeoutFuture;
 use wasm_bindgen::JsCast;
@@ -139,9 +138,11 @@ async fn a_step_shows_the_plans_core_makes_and_undo_takes_it_back() {
     let world = Scenario::new(WorldKind::Restaurant, 3).world().unwrap();
     let task: Task = world.responsibilities("cook").unwrap().tasks[1].0.clone();
     let robots = world.robot_ids();
-    let mut session = Session::new(world, robots, &POLICIES, "learned", SamplingOptions::default()).unwrap();
+    let mut session =
+        Session::new(world, robots, &PolicyKind::ALL, EstimatorKind::Learned, SamplingOptions::default())
+            .unwrap();
     let views = session.step(&task).unwrap();
-    for (p, v) in POLICIES.iter().zip(&views) {
+    for (p, v) in PolicyKind::ALL.iter().zip(&views) {
         let shown =
             find(&host, &format!(".policy[data-policy=\"{p}\"] li.step")).get_attribute("data-cost").unwrap();
         assert_eq!(shown, format!("{:.1}", v.record.cost), "{p}");

@@ -18,47 +18,6 @@ fn status(cmd: &mut Command) -> Result<(), String> {
     }
 }
 
-/// A LEB128 number at `at`: its value and where it ends.
-fn leb128(b: &[u8], mut at: usize) -> Result<(usize, usize), String> {
-    let (mut value, mut shift) = (0usize, 0);
-    loop {
-        let byte = *b.get(at).ok_or("the wasm module is truncated")?;
-        at += 1;
-        value |= usize::from(byte & 0x7f) << shift;
-        if byte & 0x80 == 0 {
-            return Ok((value, at));
-        }
-        shift += 7;
-        if shift > 35 {
-            return Err("the wasm module has a malformed section size".into());
-        }
-    }
-}
-
-/// The module without its `name` custom section: function names for debuggers and profilers,
-/// 2.4 MB of the 13.7 MB module (0.6 MB gzipped), which the page never reads.
-fn without_names(wasm: &[u8]) -> Result<Vec<u8>, String> {
-    if wasm.len() < 8 || &wasm[..4] != b"\0asm" {
-        return Err("wasm-bindgen's output is not a wasm module".into());
-    }
-    let mut out = wasm[..8].to_vec();
-    let mut at = 8;
-    while at < wasm.len() {
-        let (size, body) = leb128(wasm, at + 1)?;
-        let end =
-            body.checked_add(size).filter(|&e| e <= wasm.len()).ok_or("the wasm module is truncated")?;
-        let is_names = wasm[at] == 0 && {
-            let (len, name) = leb128(wasm, body)?;
-            wasm.get(name..name + len) == Some(b"name".as_slice())
-        };
-        if !is_names {
-            out.extend_from_slice(&wasm[at..end]);
-        }
-        at = end;
-    }
-    Ok(out)
-}
-
 /// Gzipped size of `path` in bytes (by the system's gzip, as a static host would send it).
 pub fn gzip_size(path: &Path) -> Result<u64, String> {
     let out = Command::new("gzip").arg("-9c").arg(path).output().map_err(|e| format!("gzip: {e}"))?;
@@ -88,7 +47,10 @@ pub fn build(root: &Path, dist: &Path) -> Result<(), String> {
     status(
         Command::new("wasm-bindgen")
             .arg(&wasm)
-            .args(["--target", "no-modules", "--no-typescript", "--out-dir"])
+            // The `name` section (function names for debuggers and profilers, 0.6 MB gzipped)
+            // is never read by the page. Not `strip = true` in the profile: wasm-bindgen reads
+            // the module's target_features section, which stripping removes too.
+            .args(["--target", "no-modules", "--no-typescript", "--remove-name-section", "--out-dir"])
             .arg(&pkg),
     )
     .map_err(|e| {
@@ -97,10 +59,6 @@ pub fn build(root: &Path, dist: &Path) -> Result<(), String> {
         )
     })?;
     let bg = pkg.join("courtesy_web_bg.wasm");
-    // Not `strip = true` in the profile: wasm-bindgen reads the module's target_features
-    // section, which stripping removes too.
-    let module = fs::read(&bg).map_err(|e| format!("{}: {e}", bg.display()))?;
-    fs::write(&bg, without_names(&module)?).map_err(|e| format!("{}: {e}", bg.display()))?;
     if std::env::var("COURTESY_WASM_OPT").is_ok_and(|v| v == "1") && Path::new(WASM_OPT).exists() {
         status(
             Command::new(WASM_OPT)
@@ -151,23 +109,4 @@ pub fn build(root: &Path, dist: &Path) -> Result<(), String> {
         models[1] as f64 / 1e6,
     );
     Ok(())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn only_the_name_section_goes() {
-        // Header, a type section (id 1, 1 byte), a custom "name" section, a custom "other" one.
-        let mut m = b"\0asm\x01\0\0\0".to_vec();
-        m.extend([1, 1, 0]);
-        m.extend([0, 7, 4, b'n', b'a', b'm', b'e', 9, 9]);
-        m.extend([0, 6, 5, b'o', b't', b'h', b'e', b'r']);
-        let mut want = m[..11].to_vec();
-        want.extend([0, 6, 5, b'o', b't', b'h', b'e', b'r']);
-        assert_eq!(without_names(&m).unwrap(), want);
-        assert!(without_names(&m[..14]).unwrap_err().contains("truncated"));
-        assert!(without_names(b"not wasm").is_err());
-    }
 }

@@ -179,10 +179,9 @@ fn cli_times(cli: &Cli, scenario: &str) -> Result<(Vec<Vec<f64>>, Vec<f64>), Str
     Ok((costs, ms))
 }
 
+/// The median of `v` (one definition for every report: the core's).
 fn median(v: &[f64]) -> f64 {
-    let mut s = v.to_vec();
-    s.sort_by(f64::total_cmp);
-    s.get(s.len() / 2).copied().unwrap_or(f64::NAN)
+    courtesy_core::run::statistics::median(v.to_vec())
 }
 
 fn max(v: &[f64]) -> f64 {

@@ -8,13 +8,14 @@
 //!   for the same scenario (`--cli PATH`: with this `courtesy` binary instead of `cargo run`),
 //!   and measures time to interactive and step times.
 //!
-//! Only `std` and `serde_json`: the machine's Chromium, ChromeDriver and wasm-bindgen do the rest.
+//! `std`, `serde_json` and `clap`: the machine's Chromium, ChromeDriver and wasm-bindgen do the rest.
 
 mod dist;
 mod e2e;
 mod serve;
 mod webdriver;
 
+use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -23,56 +24,56 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).parent().expect("xtask is inside the workspace").to_path_buf()
 }
 
-const USAGE: &str =
-    "usage: cargo xtask dist | serve [--port N] [--no-build] | e2e [--screenshots DIR] [--cli PATH] [--no-build]";
-
-fn flag_value(args: &[String], name: &str) -> Result<Option<String>, String> {
-    match args.iter().position(|a| a == name) {
-        Some(i) => args.get(i + 1).cloned().map(Some).ok_or_else(|| format!("{name} needs a value")),
-        None => Ok(None),
-    }
+/// Build tasks of the Courtesy web app.
+#[derive(Parser, Debug)]
+#[command(name = "cargo xtask")]
+struct Args {
+    #[command(subcommand)]
+    task: Task,
 }
 
-fn run(args: &[String]) -> Result<(), String> {
-    let verb = args.first().map(String::as_str);
-    let rest = args.get(1..).unwrap_or_default();
-    let known: &[&str] = match verb {
-        Some("dist") => &[],
-        Some("serve") => &["--port", "--no-build"],
-        Some("e2e") => &["--screenshots", "--cli", "--no-build"],
-        _ => return Err(USAGE.into()),
-    };
-    let mut i = 0;
-    while i < rest.len() {
-        let a = rest[i].as_str();
-        if !known.contains(&a) {
-            return Err(format!("unknown option `{a}` for `{}`\n{USAGE}", verb.unwrap_or("")));
-        }
-        i += if a == "--no-build" { 1 } else { 2 };
-    }
-    let build = !rest.iter().any(|a| a == "--no-build");
+#[derive(Subcommand, Debug)]
+enum Task {
+    /// Build the page into `dist/`: a complete static site.
+    Dist,
+    /// Build, then serve `dist/` on 127.0.0.1 and print the URL.
+    Serve {
+        /// The port.
+        #[arg(long, default_value_t = 8000)]
+        port: u16,
+        /// Serve the `dist/` already built.
+        #[arg(long)]
+        no_build: bool,
+    },
+    /// Build, then drive headless Chromium through ChromeDriver over a real page load.
+    E2e {
+        /// Where the screenshots and report go (default: target/e2e).
+        #[arg(long)]
+        screenshots: Option<PathBuf>,
+        /// The `courtesy` binary to compare with (default: `cargo run`).
+        #[arg(long)]
+        cli: Option<PathBuf>,
+        /// Test the `dist/` already built.
+        #[arg(long)]
+        no_build: bool,
+    },
+}
+
+fn run(task: Task) -> Result<(), String> {
+    let no_build = matches!(task, Task::Serve { no_build: true, .. } | Task::E2e { no_build: true, .. });
     let root = root();
     let dist = root.join("dist");
-    if build {
+    if !no_build {
         dist::build(&root, &dist)?;
     } else if !dist.join("pkg").exists() {
         return Err(format!("{} has no build: run `cargo xtask dist` first", dist.display()));
     }
-    match verb {
-        Some("serve") => {
-            let port = match flag_value(rest, "--port")? {
-                Some(p) => {
-                    p.parse::<u16>().map_err(|_| format!("--port must be a port number, not `{p}`"))?
-                }
-                None => 8000,
-            };
-            serve::serve_forever(&dist, port)
-        }
-        Some("e2e") => {
-            let shots = flag_value(rest, "--screenshots")?
-                .map(PathBuf::from)
-                .unwrap_or_else(|| root.join("target/e2e"));
-            let cli = e2e::Cli { root: root.clone(), binary: flag_value(rest, "--cli")?.map(PathBuf::from) };
+    match task {
+        Task::Dist => Ok(()),
+        Task::Serve { port, .. } => serve::serve_forever(&dist, port),
+        Task::E2e { screenshots, cli, .. } => {
+            let shots = screenshots.unwrap_or_else(|| root.join("target/e2e"));
+            let cli = e2e::Cli { root: root.clone(), binary: cli };
             if let Some(exe) = cli.binary.as_ref().filter(|p| !p.is_file()) {
                 return Err(format!(
                     "--cli {}: no such file (build it with `cargo build -p courtesy`)",
@@ -81,13 +82,11 @@ fn run(args: &[String]) -> Result<(), String> {
             }
             e2e::run(&cli, &dist, &shots)
         }
-        _ => Ok(()),
     }
 }
 
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    match run(&args) {
+    match run(Args::parse().task) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("xtask: {e}");

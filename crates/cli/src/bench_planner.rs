@@ -3,6 +3,7 @@
 //! planners' in the suite's `results.csv` (Fast Downward's `astar(ff())` by default).
 
 use crate::load::{load, Failure};
+use courtesy_core::run::statistics::median;
 use courtesy_planner::{plan::steps_of, validate::validate, Grounded, Outcome};
 use serde_json::json;
 use std::collections::HashMap;
@@ -42,19 +43,6 @@ fn read_csv(path: &Path) -> Result<Vec<HashMap<String, String>>, Failure> {
         .filter(|l| !l.trim().is_empty())
         .map(|l| header.iter().map(|h| h.to_string()).zip(l.split(',').map(str::to_string)).collect())
         .collect())
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    if v.is_empty() {
-        return f64::NAN;
-    }
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        (v[n / 2 - 1] + v[n / 2]) / 2.0
-    }
 }
 
 fn geomean(v: &[f64]) -> f64 {

@@ -1,11 +1,11 @@
 //! `courtesy datagen`: labelled scene graphs for training a robot's estimator (see
-//! `courtesy_core::dataset` for how states are drawn and the file format).
+//! `courtesy_core::run::dataset` for how states are drawn and the file format).
 //!
 //! Work goes in chunks, each written to `<out>.parts/` as soon as it is done, so a run that is
 //! interrupted carries on where it stopped; the chunks are then joined into `<out>`.
 
 use crate::load::Failure;
-use courtesy_core::dataset::{self, DatasetInfo, Sample, STATES_PER_WORLD};
+use courtesy_core::run::dataset::{self, DatasetInfo, Sample, STATES_PER_WORLD};
 use courtesy_core::{World, WorldKind};
 use rayon::prelude::*;
 use std::fs;

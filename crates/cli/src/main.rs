@@ -10,8 +10,11 @@ mod bench_planner;
 mod datagen_cmd;
 mod load;
 mod model_cmd;
+mod paper;
 mod plan_cmd;
 mod plot;
+mod progress;
+mod results_file;
 mod simulate_cmd;
 mod validate_cmd;
 mod world_cmd;
@@ -97,7 +100,19 @@ impl SearchArgs {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    // A usage error (an unknown option, a bad value, an unknown policy or estimator) is an input
+    // error, exit 1 as documented, not clap's own 2, which here means "unsolvable".
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let _ = e.print();
+            return ExitCode::from(if e.use_stderr() {
+                load::exit::INPUT as u8
+            } else {
+                load::exit::OK as u8
+            });
+        }
+    };
     let json = matches!(&cli.command, Command::Plan(a) if a.json)
         || matches!(&cli.command, Command::Validate(a) if a.json);
     let result = match &cli.command {

@@ -5,8 +5,8 @@
 //! same batch, for a side-by-side figure).
 
 use crate::load::Failure;
-use courtesy_core::learned::{model_path, shipped_model, RobotModel};
-use courtesy_core::scene_graph::FeatureSchema;
+use courtesy_core::anticipatory_cost::learned::{model_path, shipped_model, RobotModel};
+use courtesy_core::anticipatory_cost::scene_graph::FeatureSchema;
 use courtesy_core::WorldKind;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};

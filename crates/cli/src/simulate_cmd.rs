@@ -1,10 +1,9 @@
 //! `courtesy simulate`: run one persistent task sequence and print what each task cost.
 
 use crate::load::Failure;
-use courtesy_core::session::POLICIES;
+use courtesy_core::run::statistics::median;
 use courtesy_core::{
-    estimator_named, simulate, Anticipatory, Myopic, Objective, Policy, SamplingOptions, Scenario, Session,
-    World, WorldKind,
+    simulate, EstimatorKind, Policy, PolicyKind, SamplingOptions, Scenario, Session, World, WorldKind,
 };
 use std::fmt::Write;
 
@@ -13,7 +12,7 @@ use std::fmt::Write;
 pub struct SimulateArgs {
     /// `restaurant` or `home`.
     #[arg(long, required_unless_present = "scenario")]
-    pub world: Option<String>,
+    pub world: Option<WorldKind>,
     /// Replay a scenario from the web app (the text after `#` in its URL, e.g.
     /// `w=restaurant&s=3&r=cook.server&e=mvo:pan1:sink&t=cook:make-oats`): its edited world,
     /// robots and tasks, planned by myopic, selfish and courteous side by side as in the app.
@@ -30,12 +29,12 @@ pub struct SimulateArgs {
     pub seed: u64,
     /// The policy: `myopic`, `selfish` or `courteous`.
     #[arg(long, default_value = "myopic")]
-    pub policy: String,
+    pub policy: PolicyKind,
     /// Anticipatory cost estimator of the selfish and courteous policies: `oracle` (exact; the
     /// default) or `learned` (the shipped GNNs). With `--scenario`, the scenario's own (`learned`
     /// unless it says `est=oracle`) unless this is given.
     #[arg(long)]
-    pub estimator: Option<String>,
+    pub estimator: Option<EstimatorKind>,
     /// With an anticipatory policy, print after each step the candidate plans it weighed: the
     /// goal augmentation, plan cost, each robot's anticipatory cost, the total, the choice.
     #[arg(long)]
@@ -58,17 +57,14 @@ pub fn run(args: &SimulateArgs) -> Result<(String, i32), Failure> {
     if args.tasks_per_robot == 0 || args.sequences == 0 {
         return Err(Failure::input("--tasks-per-robot and --sequences must be at least 1".into()));
     }
-    let world_name = args.world.as_deref().expect("clap requires --world without --scenario");
-    let kind: WorldKind =
-        world_name.parse().map_err(|e: courtesy_core::CoreError| Failure::input(e.to_string()))?;
+    let kind = args.world.expect("clap requires --world without --scenario");
     let world = World::generate(kind, args.seed);
     let robots = if args.robots.is_empty() { world.robot_ids() } else { args.robots.clone() };
     crate::bench_cmd::check_robots(&world, &robots)?;
-    let objective = objective(args)?;
     if args.sequences > 1 {
-        return summary(args, kind, &robots, objective);
+        return summary(args, kind, &robots);
     }
-    let mut policy = policy_for(objective, &world, args.estimator())?;
+    let mut policy = policy_for(args, &world)?;
     let result = simulate(&world, &robots, args.tasks_per_robot, policy.as_mut(), args.seed)
         .map_err(|e| Failure::input(e.to_string()))?;
     if args.json {
@@ -121,17 +117,16 @@ pub fn run(args: &SimulateArgs) -> Result<(String, i32), Failure> {
 /// `--scenario`: every policy through the scenario's tasks, as the web app steps them.
 fn replay(args: &SimulateArgs, text: &str) -> Result<(String, i32), Failure> {
     let mut scenario = Scenario::decode(text).map_err(|e| Failure::input(e.to_string()))?;
-    if let Some(e) = &args.estimator {
-        check_estimator(e)?;
-        scenario.estimator = e.clone();
+    if let Some(e) = args.estimator {
+        scenario.estimator = e;
     }
-    let (_, steps) = Session::replay(&scenario, &POLICIES, SamplingOptions::default())
+    let (_, steps) = Session::replay(&scenario, &PolicyKind::ALL, SamplingOptions::default())
         .map_err(|e| Failure::input(e.to_string()))?;
     let totals: Vec<f64> =
-        (0..POLICIES.len()).map(|p| steps.iter().map(|s| s[p].record.cost).sum()).collect();
+        (0..PolicyKind::ALL.len()).map(|p| steps.iter().map(|s| s[p].record.cost).sum()).collect();
     if args.json {
         let v = serde_json::json!({
-            "scenario": scenario.encode(), "policies": POLICIES, "totals": totals,
+            "scenario": scenario.encode(), "policies": PolicyKind::ALL, "totals": totals,
             "steps": steps.iter().map(|s| s.iter().map(|v| &v.record).collect::<Vec<_>>()).collect::<Vec<_>>(),
         });
         return Ok((serde_json::to_string_pretty(&v).expect("json") + "\n", 0));
@@ -146,7 +141,7 @@ fn replay(args: &SimulateArgs, text: &str) -> Result<(String, i32), Failure> {
         scenario.robots.join(",")
     );
     let _ = write!(out, "{:>4}  {:<8} {:<24}", "step", "robot", "task");
-    for p in POLICIES {
+    for p in PolicyKind::ALL {
         let _ = write!(out, " {:>10} {:>4}", format!("{p} (s)"), "help");
     }
     out.push('\n');
@@ -166,56 +161,21 @@ fn replay(args: &SimulateArgs, text: &str) -> Result<(String, i32), Failure> {
     Ok((out, 0))
 }
 
-fn check_estimator(name: &str) -> Result<(), Failure> {
-    if courtesy_core::session::ESTIMATORS.contains(&name) {
-        Ok(())
-    } else {
-        Err(Failure::input(format!("unknown estimator `{name}`: expected `oracle` or `learned`")))
-    }
+/// The policy `--policy` names in `world`, an anticipatory one estimating with `--estimator`
+/// (the oracle unless given) of its own world.
+fn policy_for(args: &SimulateArgs, world: &World) -> Result<Box<dyn Policy>, Failure> {
+    let estimator = args.estimator.unwrap_or(EstimatorKind::Oracle);
+    args.policy
+        .build(|| estimator.build(world), &SamplingOptions::default())
+        .map_err(|e| Failure::input(e.to_string()))
 }
 
-impl SimulateArgs {
-    /// `--estimator`, `oracle` if not given.
-    fn estimator(&self) -> &str {
-        self.estimator.as_deref().unwrap_or("oracle")
-    }
-}
-
-/// The anticipatory objective `--policy` names (`None`: myopic), after checking `--estimator`.
-fn objective(args: &SimulateArgs) -> Result<Option<Objective>, Failure> {
-    check_estimator(args.estimator())?;
-    match args.policy.as_str() {
-        "myopic" => Ok(None),
-        "selfish" => Ok(Some(Objective::Selfish)),
-        "courteous" => Ok(Some(Objective::Courteous)),
-        other => Err(Failure::input(format!(
-            "unknown policy `{other}`: expected `myopic`, `selfish` or `courteous`"
-        ))),
-    }
-}
-
-/// The policy for `objective` in `world` (an anticipatory one has an oracle of its own world).
-fn policy_for(
-    objective: Option<Objective>,
-    world: &World,
-    estimator: &str,
-) -> Result<Box<dyn Policy>, Failure> {
-    let Some(objective) = objective else { return Ok(Box::new(Myopic)) };
-    let estimator = estimator_named(estimator, world).map_err(|e| Failure::input(e.to_string()))?;
-    Ok(Box::new(Anticipatory::new(objective, estimator, SamplingOptions::default())))
-}
-
-fn summary(
-    args: &SimulateArgs,
-    kind: WorldKind,
-    robots: &[String],
-    objective: Option<Objective>,
-) -> Result<(String, i32), Failure> {
+fn summary(args: &SimulateArgs, kind: WorldKind, robots: &[String]) -> Result<(String, i32), Failure> {
     let clock = std::time::Instant::now();
     let mut results = Vec::new();
     for seed in args.seed..args.seed + args.sequences {
         let world = World::generate(kind, seed);
-        let mut policy = policy_for(objective, &world, args.estimator())?;
+        let mut policy = policy_for(args, &world)?;
         let r = simulate(&world, robots, args.tasks_per_robot, policy.as_mut(), seed)
             .map_err(|e| Failure::input(e.to_string()))?;
         eprint!("\rsequence {}/{}", results.len() + 1, args.sequences);
@@ -226,9 +186,7 @@ fn summary(
     let n = results.len() as f64;
     let tasks: usize = results.iter().map(|r| r.steps.len()).sum();
     let planner_ms: f64 = results.iter().flat_map(|r| &r.steps).map(|s| s.planner_ms).sum();
-    let mut per_task: Vec<f64> = results.iter().flat_map(|r| &r.steps).map(|s| s.planner_ms).collect();
-    per_task.sort_by(f64::total_cmp);
-    let median = per_task[per_task.len() / 2];
+    let median = median(results.iter().flat_map(|r| &r.steps).map(|s| s.planner_ms).collect());
     let mean_cost = results.iter().map(|r| r.total_cost).sum::<f64>() / n;
     let help = results.iter().map(|r| r.help_calls).sum::<usize>() as f64 / n;
     let failed = results.iter().flat_map(|r| &r.steps).filter(|s| s.failed).count();

@@ -1,7 +1,8 @@
 //! `courtesy world`: draw a world from a seed, describe it, picture it, export a task as PDDL.
 
 use crate::load::Failure;
-use courtesy_core::{svg, World, WorldKind};
+use courtesy_core::world::svg;
+use courtesy_core::{World, WorldKind};
 use serde_json::json;
 use std::path::PathBuf;
 

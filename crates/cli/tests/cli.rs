@@ -326,7 +326,7 @@ fn bench_refuses_bad_settings_with_clear_errors() {
     let (code, _, stderr) = run(&["bench", "--estimator", "psychic", "--sequences", "1", "--out", o]);
     assert_eq!(code, 1);
     assert!(
-        stderr.contains("--estimator psychic") && stderr.contains("expected `oracle` or `learned`"),
+        stderr.contains("'psychic' for '--estimator") && stderr.contains("expected `oracle` or `learned`"),
         "{stderr}"
     );
     let (code, _, stderr) = run(&["bench", "--world", "home", "--table2", "--out", o]);
@@ -393,7 +393,7 @@ fn datagen_writes_labelled_graphs_resumes_and_refuses_bad_settings() {
     let (code, stdout, stderr) = run(&args);
     assert_eq!(code, 0, "{stderr}");
     assert!(stdout.contains("5 states of 3 worlds, robot cook"), "{stdout}");
-    let (info, samples) = courtesy_core::dataset::decode(&std::fs::read(&out).unwrap()).unwrap();
+    let (info, samples) = courtesy_core::run::dataset::decode(&std::fs::read(&out).unwrap()).unwrap();
     assert_eq!((info.robot.as_str(), info.seed, samples.len()), ("cook", 3, 5));
     assert_eq!(samples.iter().map(|s| s.world_seed).collect::<Vec<_>>(), vec![3, 3, 4, 4, 5]);
     // Chunk by chunk, or all at once: the same file.
@@ -424,7 +424,7 @@ fn datagen_writes_labelled_graphs_resumes_and_refuses_bad_settings() {
     std::fs::copy(&planted, parts.join("chunk-00000.safetensors")).unwrap();
     let (code, _, stderr) = run(&args);
     assert_eq!(code, 0, "{stderr}");
-    let (_, resumed) = courtesy_core::dataset::decode(&std::fs::read(&out).unwrap()).unwrap();
+    let (_, resumed) = courtesy_core::run::dataset::decode(&std::fs::read(&out).unwrap()).unwrap();
     assert_eq!(resumed.iter().map(|s| s.world_seed).collect::<Vec<_>>(), vec![9, 9, 4, 4, 5]);
     assert!(!parts.exists(), "the parts are cleared once joined");
     // A parts folder of another run is not mixed in.

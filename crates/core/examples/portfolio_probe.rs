@@ -31,7 +31,7 @@ fn main() {
                 stage(Algorithm::LazyGbfs, 1, true, 50_000),
             ],
         ),
-        ("task_search_portfolio (now)", courtesy_core::policy::task_search_portfolio().to_vec()),
+        ("task_search_portfolio (now)", courtesy_core::planning::task_search_portfolio().to_vec()),
         (
             "A* w5 300, GBFS 1000, GBFS unit 1000, lazy 10k",
             vec![

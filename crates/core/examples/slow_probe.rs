@@ -4,7 +4,7 @@
 //!
 //! `cargo run --release -p courtesy-core --example slow_probe -- 0 cook,server`
 
-use courtesy_core::policy::{plan_task, task_search_portfolio};
+use courtesy_core::planning::{plan_task, task_search_portfolio};
 use courtesy_core::{draw_sequence, focused_sampling, SamplingOptions, World, WorldKind};
 use courtesy_planner::Outcome;
 use std::time::Instant;

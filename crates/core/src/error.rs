@@ -67,6 +67,17 @@ pub enum CoreError {
     /// A policy name that does not exist.
     #[error("unknown policy `{0}`: expected myopic, selfish or courteous")]
     UnknownPolicy(String),
+    /// Something this build of the core was compiled without.
+    #[error("the {what} is not in this build: enable courtesy-core's `{feature}` feature")]
+    NotBuilt {
+        /// What is missing.
+        what: String,
+        /// The cargo feature that brings it.
+        feature: String,
+    },
+    /// A policy a session was not started with.
+    #[error("this session does not plan with the {0} policy")]
+    PolicyNotInSession(String),
     /// An estimator that does not exist or is not available.
     #[error("unknown estimator `{0}`: expected `oracle` or `learned`")]
     UnknownEstimator(String),

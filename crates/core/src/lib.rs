@@ -1,56 +1,47 @@
 //! # courtesy-core
 //!
-//! The worlds of courteous anticipatory planning and the machinery to run tasks in them:
+//! Courteous anticipatory planning for robots that share a persistent world. The modules are
+//! the paper's concepts, each importing only those above it in this list:
 //!
-//! - [`layout`]: floor plans and walking times around walls and through doors;
-//! - [`World`]: a seeded restaurant or home, its robots, objects and initial state, rendered to
-//!   PDDL text or grounded directly (once per world, shared by every search in it);
-//! - [`Responsibilities`]: each robot's tasks and their probabilities;
-//! - [`simulate`]: persistent sequences in which each task starts where the last one ended,
-//!   under a [`Policy`]: [`Myopic`], or [`Anticipatory`] (selfish or courteous), which picks
-//!   among the candidate plans of [`focused_sampling`] by plan cost plus anticipatory cost;
-//! - [`Estimator`]: anticipatory cost `V_ap^r(s)`, exact with [`OracleEstimator`];
-//! - [`Proactive`]: a robot without tasks readying the world for the others between tasks;
-//! - [`edit`]: changing a world by hand; [`Scenario`]: a world, its edits, robots and tasks as
-//!   one line of text; [`Session`]: stepping every policy through tasks one at a time.
+//! - [`error`] and [`cost`], below everything: what can go wrong, and the cost unit (tenths of
+//!   a second in plans, seconds for people);
+//! - [`world`]: the seeded restaurant and home — floor plans and walking times, robots, objects,
+//!   [`Responsibilities`], tasks, hand edits — rendered to PDDL or grounded once per world;
+//! - [`planning`]: the search portfolio that plans one task, help calls, the failed-task cost
+//!   and the tasks that have no plan;
+//! - [`anticipatory_cost`]: `V_ap^r(s)` behind the [`Estimator`] trait — exact
+//!   ([`anticipatory_cost::oracle`]) or learned (one GNN per robot over the
+//!   [`anticipatory_cost::scene_graph`], feature `learned`);
+//! - [`focused_sampling`]: the candidate plans of one task (Sec. V-A);
+//! - [`policy`]: [`Policy`] — myopic, selfish (Eq. 2) and courteous (Eq. 3, Alg. 1) in
+//!   [`policy::anticipatory`], and the [`policy::proactive`] helper;
+//! - [`run`]: persistent sequences, interactive sessions and their scenarios, the paper's
+//!   experiments and statistics, training data.
 //!
 //! Pure Rust, no threads or files: it compiles to wasm32 unchanged. Randomness comes only from
 //! seeds passed in.
 
-pub mod anticipatory;
-pub mod dataset;
-pub mod edit;
+pub mod anticipatory_cost;
+pub mod cost;
 pub mod error;
-pub mod estimate;
-pub mod fact;
-mod gen;
-pub mod home;
-pub mod layout;
-pub mod learned;
+pub mod focused_sampling;
+pub mod planning;
 pub mod policy;
-pub mod proactive;
-pub mod restaurant;
-pub mod sampling;
-pub mod scenario;
-pub mod scene_graph;
-pub mod session;
-pub mod simulate;
-pub mod svg;
-pub mod task;
+pub mod run;
 pub mod world;
 
-pub use anticipatory::{Anticipatory, Objective, ScoredCandidate};
+pub use anticipatory_cost::{Estimator, EstimatorKind, OracleEstimator, Shared};
 pub use error::CoreError;
-pub use estimate::{estimator_named, Estimator, OracleEstimator, Shared};
-pub use fact::Fact;
-pub use policy::{Decision, Myopic, Policy, StepContext};
-pub use proactive::{Proactive, ProactiveOptions};
-pub use sampling::{focused_sampling, Candidate, SamplingOptions};
-pub use scenario::Scenario;
-pub use session::{Session, StepView};
-pub use simulate::{
-    draw_sequence, run_sequence, run_sequence_with, simulate, Interlude, SequenceResult, StepRecord,
-    FAILED_TASK_COST,
+pub use focused_sampling::{focused_sampling, Candidate, SamplingOptions};
+pub use policy::anticipatory::{Anticipatory, Objective};
+pub use policy::myopic::Myopic;
+pub use policy::proactive::{Proactive, ProactiveOptions};
+pub use policy::{Decision, Interlude, Policy, PolicyKind, ScoredCandidate, StepContext};
+pub use run::scenario::Scenario;
+pub use run::sequence::{
+    draw_sequence, run_sequence, run_sequence_with, simulate, SequenceResult, StepRecord,
 };
-pub use task::{Responsibilities, Task};
+pub use run::session::{Session, StepView};
+pub use world::fact::Fact;
+pub use world::task::{Responsibilities, Task};
 pub use world::{Object, Robot, World, WorldKind};

@@ -3,7 +3,7 @@
 //! and, under `wasm-pack test --headless --chrome crates/core`, in the browser. Only this tells
 //! an export whose operators mean the same in both runtimes from one that merely loads.
 
-use courtesy_core::learned::{shipped_model, RobotModel};
+use courtesy_core::anticipatory_cost::learned::{shipped_model, RobotModel};
 use courtesy_core::WorldKind;
 
 #[cfg(target_arch = "wasm32")]

@@ -1,25 +1,33 @@
 //! The running chart of cumulative cost per policy, one line each, step by step.
 
 use crate::model::Model;
-use courtesy_core::session::POLICIES;
+use courtesy_core::PolicyKind;
 use yew::prelude::*;
 
-/// Each policy's colour, in the order of [`POLICIES`].
-pub const POLICY_COLOURS: [&str; 3] = ["#888888", "#d08a00", "#1b6fd0"];
+/// Each policy's colour.
+pub fn colour(policy: PolicyKind) -> &'static str {
+    match policy {
+        PolicyKind::Myopic => "#888888",
+        PolicyKind::Selfish => "#d08a00",
+        PolicyKind::Courteous => "#1b6fd0",
+    }
+}
 
 const W: f64 = 340.0;
 const H: f64 = 170.0;
 const LEFT: f64 = 44.0;
 const BOTTOM: f64 = 24.0;
 
-/// Cumulative cost after each step, per policy (starting from 0 before the first).
+/// Cumulative cost after each step, per policy in the order of [`PolicyKind::ALL`] (starting
+/// from 0 before the first).
 pub fn series(model: &Model) -> Vec<Vec<f64>> {
-    (0..POLICIES.len())
-        .map(|p| {
+    PolicyKind::ALL
+        .iter()
+        .map(|&p| {
             let mut sum = 0.0;
             std::iter::once(0.0)
                 .chain(model.steps.iter().map(|s| {
-                    sum += s.views[p].record.cost;
+                    sum += s.view(p).record.cost;
                     sum
                 }))
                 .collect()
@@ -34,16 +42,16 @@ pub fn cumulative_cost(model: &Model) -> Html {
     let top = series.iter().flatten().cloned().fold(1.0, f64::max);
     let sx = |i: usize| LEFT + (W - LEFT - 8.0) * i as f64 / n;
     let sy = |v: f64| (H - BOTTOM) - (H - BOTTOM - 10.0) * v / top;
-    let lines = series.iter().enumerate().map(|(p, s)| {
+    let lines = PolicyKind::ALL.iter().zip(&series).map(|(&p, s)| {
         let points: Vec<String> =
             s.iter().enumerate().map(|(i, v)| format!("{:.1},{:.1}", sx(i), sy(*v))).collect();
-        html! { <polyline points={points.join(" ")} fill="none" stroke={POLICY_COLOURS[p]} stroke-width="2.5"
-        data-policy={POLICIES[p]} /> }
+        html! { <polyline points={points.join(" ")} fill="none" stroke={colour(p)} stroke-width="2.5"
+        data-policy={p.name()} /> }
     });
-    let legend = POLICIES.iter().enumerate().map(|(p, name)| {
-        let total = series[p].last().copied().unwrap_or(0.0);
-        html! { <text x={(LEFT + 6.0).to_string()} y={(16.0 + 14.0 * p as f64).to_string()} fill={POLICY_COLOURS[p]}
-            font-size="12">{ format!("{name}: {total:.1} s") }</text> }
+    let legend = PolicyKind::ALL.iter().zip(&series).enumerate().map(|(row, (&p, s))| {
+        let total = s.last().copied().unwrap_or(0.0);
+        html! { <text x={(LEFT + 6.0).to_string()} y={(16.0 + 14.0 * row as f64).to_string()} fill={colour(p)}
+        font-size="12">{ format!("{p}: {total:.1} s") }</text> }
     });
     html! {
         <div class="panel chart">

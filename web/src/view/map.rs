@@ -5,7 +5,7 @@
 use crate::app::App;
 use crate::model::{Model, Msg, Selection};
 use crate::scene::Scene;
-use courtesy_core::layout::Point;
+use courtesy_core::world::layout::Point;
 use yew::html::Scope;
 use yew::prelude::*;
 
@@ -168,11 +168,11 @@ pub fn map(model: &Model, link: &Scope<App>) -> Html {
 
 /// What the map shows, in words.
 fn caption(model: &Model) -> String {
-    let policy = courtesy_core::session::POLICIES[model.view_policy];
+    let policy = model.view_policy;
     let Some(last) = model.steps.last() else {
         return "the world every task starts from".into();
     };
-    let v = &last.views[model.view_policy];
+    let v = last.view(model.view_policy);
     if let Some(h) = model.hover {
         return format!(
             "step {}: the world after courteous candidate {} (not chosen unless marked)",

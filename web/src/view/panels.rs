@@ -1,13 +1,13 @@
 //! The page's panels around the map.
 
-use super::chart::POLICY_COLOURS;
+use super::chart::colour;
 use super::map::ROBOT_COLOURS;
 use crate::app::App;
-use crate::model::{Model, Msg, Selection, COURTEOUS, MAX_RUN};
+use crate::model::{Model, Msg, Selection, MAX_RUN};
 use crate::scene::{is_help, Scene};
-use courtesy_core::edit::{self, Edit};
-use courtesy_core::session::{ESTIMATORS, POLICIES};
+use courtesy_core::world::edit::{self, Edit};
 use courtesy_core::WorldKind;
+use courtesy_core::{EstimatorKind, PolicyKind};
 use web_sys::{HtmlInputElement, HtmlSelectElement};
 use yew::html::Scope;
 use yew::prelude::*;
@@ -26,8 +26,12 @@ pub fn header(model: &Model, link: &Scope<App>) -> Html {
     let on_kind = link.callback(|e: Event| {
         Msg::SetKind(if select_value(e) == "home" { WorldKind::Home } else { WorldKind::Restaurant })
     });
-    let estimators = ESTIMATORS.iter().map(|e| {
-        html! { <option value={*e} selected={model.scenario.estimator == *e}>{ if *e == "oracle" { "oracle (exact)" } else { "learned (GNN)" } }</option> }
+    let estimators = EstimatorKind::ALL.iter().map(|&e| {
+        let label = match e {
+            EstimatorKind::Oracle => "oracle (exact)",
+            EstimatorKind::Learned => "learned (GNN)",
+        };
+        html! { <option value={e.name()} selected={model.scenario.estimator == e}>{ label }</option> }
     });
     html! {
         <header>
@@ -56,12 +60,12 @@ pub fn header(model: &Model, link: &Scope<App>) -> Html {
 
 /// Which policy's world the map shows, and the animation.
 pub fn map_tabs(model: &Model, link: &Scope<App>) -> Html {
-    let tabs = POLICIES.iter().enumerate().map(|(p, name)| {
+    let tabs = PolicyKind::ALL.iter().map(|&p| {
         let active = model.view_policy == p;
         html! {
-            <button id={format!("view-{name}")} class={classes!("tab", active.then_some("active"))}
-                style={format!("border-color: {}", POLICY_COLOURS[p])} aria-pressed={active.to_string()}
-                onclick={link.callback(move |_| Msg::ViewPolicy(p))}>{ format!("{name}'s world") }</button>
+            <button id={format!("view-{p}")} class={classes!("tab", active.then_some("active"))}
+                style={format!("border-color: {}", colour(p))} aria-pressed={active.to_string()}
+                onclick={link.callback(move |_| Msg::ViewPolicy(p))}>{ format!("{p}'s world") }</button>
         }
     });
     html! {
@@ -251,9 +255,9 @@ pub fn stepper(model: &Model, link: &Scope<App>) -> Html {
         None => html! {},
     };
     let timing = model.steps.last().map(|s| {
-        let c = s.views[COURTEOUS].record.planner_ms;
+        let c = s.view(PolicyKind::Courteous).record.planner_ms;
         html! { <p id="step-ms" class="hint" data-ms={format!("{:.0}", s.ms)} data-courteous-ms={format!("{c:.0}")}>
-            { format!("Step {} planned in {:.0} ms (courteous {:.0} ms)", s.views[0].record.step, s.ms, c) }</p> }
+            { format!("Step {} planned in {:.0} ms (courteous {:.0} ms)", s.view(PolicyKind::Myopic).record.step, s.ms, c) }</p> }
     });
     let unsolvable = (!model.unsolvable.is_empty()).then(|| {
         html! { <p id="unsolvable" class="warning">{ format!("No plan exists from the start for: {}. Those tasks will fail (400 s each).", model.unsolvable.join("; ")) }</p> }
@@ -295,9 +299,9 @@ fn plan_list(plan: &[String]) -> Html {
 pub fn policies(model: &Model, link: &Scope<App>) -> Html {
     let totals = model.totals();
     let helps = model.help_calls();
-    let columns = POLICIES.iter().enumerate().map(|(p, name)| {
+    let columns = PolicyKind::ALL.iter().zip(totals.iter().zip(&helps)).map(|(&p, (total, helps))| {
         let steps = model.steps.iter().enumerate().rev().map(|(i, s)| {
-            let r = &s.views[p].record;
+            let r = &s.view(p).record;
             let last = i + 1 == model.steps.len();
             let summary = format!(
                 "{}. {}: {} — {:.1} s{}{}",
@@ -319,12 +323,12 @@ pub fn policies(model: &Model, link: &Scope<App>) -> Html {
             }
         });
         html! {
-            <div class="panel policy" data-policy={*name} style={format!("border-top-color: {}", POLICY_COLOURS[p])}>
+            <div class="panel policy" data-policy={p.name()} style={format!("border-top-color: {}", colour(p))}>
                 <h2>
-                    <a href="#" onclick={link.callback(move |e: MouseEvent| { e.prevent_default(); Msg::ViewPolicy(p) })}>{ *name }</a>
+                    <a href="#" onclick={link.callback(move |e: MouseEvent| { e.prevent_default(); Msg::ViewPolicy(p) })}>{ p.name() }</a>
                 </h2>
-                <p class="total"><span id={format!("total-{name}")} data-cost={format!("{:.1}", totals[p])}>{ format!("{:.1} s", totals[p]) }</span>
-                    { format!(" · {} help call{}", helps[p], if helps[p] == 1 { "" } else { "s" }) }</p>
+                <p class="total"><span id={format!("total-{p}")} data-cost={format!("{total:.1}")}>{ format!("{total:.1} s") }</span>
+                    { format!(" · {helps} help call{}", if *helps == 1 { "" } else { "s" }) }</p>
                 <ol class="steps" reversed=true>{ for steps }</ol>
             </div>
         }
@@ -337,7 +341,7 @@ pub fn why(model: &Model, link: &Scope<App>) -> Html {
     let Some(last) = model.steps.last() else {
         return html! { <section class="panel why"><h2>{ "Why this plan" }</h2><p class="hint">{ "Step a task to see the courteous candidates." }</p></section> };
     };
-    let r = &last.views[COURTEOUS].record;
+    let r = &last.view(PolicyKind::Courteous).record;
     let robots: Vec<String> = r
         .candidates
         .first()

@@ -1,6 +1,7 @@
 //! Floor plans: rooms, doors and fixtures, and the walking time between fixtures along the
 //! shortest path around walls and through doors (never straight through a wall).
 
+use crate::cost::tenths;
 use serde::Serialize;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -189,9 +190,7 @@ impl Layout {
     pub fn travel_tenths(&self) -> Vec<Vec<Option<u64>>> {
         self.path_lengths()
             .into_iter()
-            .map(|row| {
-                row.into_iter().map(|d| d.map(|m| ((m / SPEED) * 10.0).ceil().max(1.0) as u64)).collect()
-            })
+            .map(|row| row.into_iter().map(|d| d.map(|m| tenths(m / SPEED).ceil().max(1.0) as u64)).collect())
             .collect()
     }
 }

@@ -4,15 +4,16 @@
 //! **Sampling** ([`sample`]). Sample `i` of a run with seed `S` lives in the world of seed
 //! `S + i / states_per_world`, so a split by world seed keeps test worlds out of training. Its
 //! state is drawn the way the planner meets states: the world's objects randomly re-placed and
-//! re-dirtied (through [`crate::edit`], so only legal placements), a random subset of the robots
+//! re-dirtied (through [`crate::world::edit`], so only legal placements), a random subset of the robots
 //! present (always the labelled one), then a random number of tasks of the present robots
 //! planned from there by a policy drawn from [`POLICY_MIX`] — myopic, selfish or courteous, the
 //! anticipatory ones with the shipped learned estimators (cheap, and the planner that will use
 //! the models is the one whose states they must know). Everything depends only on (seed, i).
 //!
 //! **Format** ([`encode`] / [`decode`]): [safetensors](https://huggingface.co/docs/safetensors)
-//! — an 8-byte little-endian header length, a JSON header, raw little-endian tensors — so that
-//! Python reads it with `safetensors.numpy.load_file` (or 20 lines of numpy). Tensors, for `G`
+//! — an 8-byte little-endian header length, a JSON header, raw little-endian tensors — read and
+//! written by the `safetensors` crate (which checks the offsets), so that Python reads it with
+//! `safetensors.numpy.load_file`. Tensors, for `G`
 //! graphs of `N` nodes in all with `F` features and `E` edges:
 //!
 //! | name | dtype | shape | meaning |
@@ -27,16 +28,20 @@
 //! The header's `__metadata__` holds `format` (`courtesy-scene-graphs/1`), `schema_version`,
 //! `features` (comma-separated names), `world`, `robot`, `seed`.
 
-use crate::edit::{self, Edit};
+use crate::anticipatory_cost::scene_graph::{scene_graph, FeatureSchema};
+use crate::anticipatory_cost::{Estimator, EstimatorKind, OracleEstimator};
+use crate::cost::seconds;
 use crate::error::CoreError;
-use crate::estimate::{Estimator, OracleEstimator};
-use crate::gen::rng;
-use crate::scene_graph::{scene_graph, FeatureSchema};
-use crate::session::Session;
+use crate::focused_sampling::SamplingOptions;
+use crate::policy::PolicyKind;
+use crate::run::session::Session;
+use crate::world::edit::{self, Edit};
+use crate::world::gen::rng;
 use crate::world::{World, WorldKind};
-use crate::SamplingOptions;
 use rand::Rng;
-use std::collections::BTreeMap;
+use safetensors::tensor::TensorView;
+use safetensors::{Dtype, SafeTensors};
+use std::collections::{BTreeMap, HashMap};
 
 /// The format's name in the file's metadata.
 pub const FORMAT: &str = "courtesy-scene-graphs/1";
@@ -51,8 +56,11 @@ const MAX_TASKS: usize = 8;
 /// sample, with the estimator each uses. Myopic plans leave objects where the tasks put them;
 /// anticipatory ones leave them where the estimators thought best, which is where a courteous
 /// planner's candidates end.
-pub const POLICY_MIX: [(&str, &str); 3] =
-    [("myopic", "oracle"), ("selfish", "learned"), ("courteous", "learned")];
+pub const POLICY_MIX: [(PolicyKind, EstimatorKind); 3] = [
+    (PolicyKind::Myopic, EstimatorKind::Oracle),
+    (PolicyKind::Selfish, EstimatorKind::Learned),
+    (PolicyKind::Courteous, EstimatorKind::Learned),
+];
 
 /// One labelled state.
 #[derive(Debug, Clone, PartialEq)]
@@ -109,12 +117,12 @@ pub fn sample(
     let label = OracleEstimator::new(&world)?
         .anticipatory_costs(std::slice::from_ref(&state), &[robot.to_string()])?[0][0];
     let graph = scene_graph(&world, &state, FeatureSchema::shipped())?;
-    // The estimators work in tenths of a second, as the domains do; the file holds seconds.
+    // The file holds seconds.
     Ok(Sample {
         world_seed,
         features: graph.feature_matrix(),
         edges: graph.edge_list(),
-        label: (label / 10.0) as f32,
+        label: seconds(label) as f32,
     })
 }
 
@@ -145,22 +153,6 @@ fn scramble(world: &World, r: &mut impl Rng) -> World {
     w
 }
 
-fn push_tensor(
-    header: &mut BTreeMap<String, serde_json::Value>,
-    data: &mut Vec<u8>,
-    name: &str,
-    dtype: &str,
-    shape: &[usize],
-    bytes: Vec<u8>,
-) {
-    let start = data.len();
-    data.extend_from_slice(&bytes);
-    header.insert(
-        name.to_string(),
-        serde_json::json!({ "dtype": dtype, "shape": shape, "data_offsets": [start, data.len()] }),
-    );
-}
-
 fn le_f32(v: impl IntoIterator<Item = f32>) -> Vec<u8> {
     v.into_iter().flat_map(f32::to_le_bytes).collect()
 }
@@ -173,8 +165,6 @@ fn le_i64(v: impl IntoIterator<Item = i64>) -> Vec<u8> {
 pub fn encode(info: &DatasetInfo, samples: &[Sample]) -> Vec<u8> {
     let schema = FeatureSchema::shipped();
     let width = schema.width();
-    let mut header = BTreeMap::new();
-    let mut data = Vec::new();
     let nodes: usize = samples.iter().map(|s| s.features.len() / width).sum();
     let edges: usize = samples.iter().map(|s| s.edges.len()).sum();
     let offsets = |count: &dyn Fn(&Sample) -> usize| -> Vec<i64> {
@@ -185,69 +175,54 @@ pub fn encode(info: &DatasetInfo, samples: &[Sample]) -> Vec<u8> {
             }))
             .collect()
     };
-    push_tensor(
-        &mut header,
-        &mut data,
-        "features",
-        "F32",
-        &[nodes, width],
-        le_f32(samples.iter().flat_map(|s| s.features.iter().copied())),
-    );
-    push_tensor(
-        &mut header,
-        &mut data,
-        "node_offsets",
-        "I64",
-        &[samples.len() + 1],
-        le_i64(offsets(&|s| s.features.len() / width)),
-    );
-    push_tensor(
-        &mut header,
-        &mut data,
-        "edges",
-        "I64",
-        &[edges, 2],
-        le_i64(samples.iter().flat_map(|s| s.edges.iter().flat_map(|&(a, b)| [a as i64, b as i64]))),
-    );
-    push_tensor(
-        &mut header,
-        &mut data,
-        "edge_offsets",
-        "I64",
-        &[samples.len() + 1],
-        le_i64(offsets(&|s| s.edges.len())),
-    );
-    push_tensor(
-        &mut header,
-        &mut data,
-        "labels",
-        "F32",
-        &[samples.len()],
-        le_f32(samples.iter().map(|s| s.label)),
-    );
-    push_tensor(
-        &mut header,
-        &mut data,
-        "world_seeds",
-        "I64",
-        &[samples.len()],
-        le_i64(samples.iter().map(|s| s.world_seed as i64)),
-    );
-    header.insert(
-        "__metadata__".into(),
-        serde_json::json!({
-            "format": FORMAT, "schema_version": schema.version.to_string(), "features": schema.features.join(","),
-            "world": info.kind.name(), "robot": info.robot, "seed": info.seed.to_string(),
-        }),
-    );
+    let g = samples.len();
+    let tensors: [(&str, Dtype, Vec<usize>, Vec<u8>); 6] = [
+        (
+            "features",
+            Dtype::F32,
+            vec![nodes, width],
+            le_f32(samples.iter().flat_map(|s| s.features.iter().copied())),
+        ),
+        ("node_offsets", Dtype::I64, vec![g + 1], le_i64(offsets(&|s| s.features.len() / width))),
+        (
+            "edges",
+            Dtype::I64,
+            vec![edges, 2],
+            le_i64(samples.iter().flat_map(|s| s.edges.iter().flat_map(|&(a, b)| [a as i64, b as i64]))),
+        ),
+        ("edge_offsets", Dtype::I64, vec![g + 1], le_i64(offsets(&|s| s.edges.len()))),
+        ("labels", Dtype::F32, vec![g], le_f32(samples.iter().map(|s| s.label))),
+        ("world_seeds", Dtype::I64, vec![g], le_i64(samples.iter().map(|s| s.world_seed as i64))),
+    ];
+    let views = tensors.iter().map(|(name, dtype, shape, bytes)| {
+        (*name, TensorView::new(*dtype, shape.clone(), bytes).expect("a shape that fits its bytes"))
+    });
+    let metadata = HashMap::from([
+        ("format".to_string(), FORMAT.to_string()),
+        ("schema_version".to_string(), schema.version.to_string()),
+        ("features".to_string(), schema.features.join(",")),
+        ("world".to_string(), info.kind.name().to_string()),
+        ("robot".to_string(), info.robot.clone()),
+        ("seed".to_string(), info.seed.to_string()),
+    ]);
+    let bytes = safetensors::serialize(views, Some(metadata)).expect("tensors that fit in memory");
+    canonical_header(&bytes)
+}
+
+/// `bytes` with the header's keys sorted: the crate writes the `__metadata__` map in hash
+/// order, which changes from run to run, and the same samples must give the same file.
+fn canonical_header(bytes: &[u8]) -> Vec<u8> {
+    let len = u64::from_le_bytes(bytes[..8].try_into().expect("a header length")) as usize;
+    let header: BTreeMap<String, BTreeMap<String, serde_json::Value>> =
+        serde_json::from_slice(&bytes[8..8 + len]).expect("the crate's own header");
     let mut text = serde_json::to_string(&header).expect("a JSON header");
-    // Tensors start 8-byte aligned, as safetensors readers prefer.
+    // Tensors start 8-byte aligned, as safetensors readers prefer (and the crate writes).
     while (8 + text.len()) % 8 != 0 {
         text.push(' ');
     }
     let mut out = (text.len() as u64).to_le_bytes().to_vec();
     out.extend_from_slice(text.as_bytes());
-    out.extend_from_slice(&data);
+    out.extend_from_slice(&bytes[8 + len..]);
     out
 }
 
@@ -257,33 +232,31 @@ fn bad(why: impl Into<String>) -> CoreError {
 
 /// Reads what [`encode`] wrote; a file of another format, schema or layout is refused, saying why.
 pub fn decode(bytes: &[u8]) -> Result<(DatasetInfo, Vec<Sample>), CoreError> {
-    let len = bytes.get(..8).ok_or_else(|| bad("shorter than its header length"))?;
-    let len = u64::from_le_bytes(len.try_into().expect("8 bytes")) as usize;
-    let text = bytes.get(8..8usize.saturating_add(len)).ok_or_else(|| bad("the header runs past the end"))?;
-    let header: serde_json::Value = serde_json::from_slice(text).map_err(|e| bad(format!("header: {e}")))?;
-    let data = &bytes[8 + len..];
-    let meta = &header["__metadata__"];
-    if meta["format"] != FORMAT {
-        return Err(bad(format!("format is {}", meta["format"])));
+    let file = SafeTensors::deserialize(bytes).map_err(|e| bad(e.to_string()))?;
+    let (_, header) = SafeTensors::read_metadata(bytes).map_err(|e| bad(e.to_string()))?;
+    let no_metadata = HashMap::new();
+    let meta = header.metadata().as_ref().unwrap_or(&no_metadata);
+    let field = |key: &str| meta.get(key).map_or("", String::as_str);
+    if field("format") != FORMAT {
+        return Err(bad(format!("format is {:?}", field("format"))));
     }
     let schema = FeatureSchema::shipped();
-    if meta["schema_version"] != schema.version.to_string().as_str() {
+    if field("schema_version") != schema.version.to_string() {
         return Err(bad(format!(
-            "schema version {} (this program: {})",
-            meta["schema_version"], schema.version
+            "schema version {:?} (this program: {})",
+            field("schema_version"),
+            schema.version
         )));
     }
-    let kind: WorldKind = meta["world"].as_str().unwrap_or("").parse()?;
-    let robot = meta["robot"].as_str().unwrap_or("").to_string();
-    let seed = meta["seed"].as_str().and_then(|s| s.parse().ok()).ok_or_else(|| bad("no seed"))?;
-    let tensor = |name: &str, dtype: &str| -> Result<&[u8], CoreError> {
-        let t = &header[name];
-        if t["dtype"] != dtype {
-            return Err(bad(format!("`{name}` is not {dtype}")));
+    let kind: WorldKind = field("world").parse()?;
+    let robot = field("robot").to_string();
+    let seed = field("seed").parse().map_err(|_| bad("no seed"))?;
+    let tensor = |name: &str, dtype: Dtype| -> Result<&[u8], CoreError> {
+        let t = file.tensor(name).map_err(|_| bad(format!("no `{name}`")))?;
+        if t.dtype() != dtype {
+            return Err(bad(format!("`{name}` is not {dtype:?}")));
         }
-        let (a, b) = (t["data_offsets"][0].as_u64(), t["data_offsets"][1].as_u64());
-        let (a, b) = (a.ok_or_else(|| bad(format!("no `{name}`")))? as usize, b.unwrap_or(0) as usize);
-        data.get(a..b).ok_or_else(|| bad(format!("`{name}` runs past the end")))
+        Ok(t.data())
     };
     let f32s = |b: &[u8]| -> Vec<f32> {
         b.chunks_exact(4).map(|c| f32::from_le_bytes(c.try_into().expect("4"))).collect()
@@ -291,12 +264,12 @@ pub fn decode(bytes: &[u8]) -> Result<(DatasetInfo, Vec<Sample>), CoreError> {
     let i64s = |b: &[u8]| -> Vec<i64> {
         b.chunks_exact(8).map(|c| i64::from_le_bytes(c.try_into().expect("8"))).collect()
     };
-    let features = f32s(tensor("features", "F32")?);
-    let node_offsets = i64s(tensor("node_offsets", "I64")?);
-    let edges = i64s(tensor("edges", "I64")?);
-    let edge_offsets = i64s(tensor("edge_offsets", "I64")?);
-    let labels = f32s(tensor("labels", "F32")?);
-    let seeds = i64s(tensor("world_seeds", "I64")?);
+    let features = f32s(tensor("features", Dtype::F32)?);
+    let node_offsets = i64s(tensor("node_offsets", Dtype::I64)?);
+    let edges = i64s(tensor("edges", Dtype::I64)?);
+    let edge_offsets = i64s(tensor("edge_offsets", Dtype::I64)?);
+    let labels = f32s(tensor("labels", Dtype::F32)?);
+    let seeds = i64s(tensor("world_seeds", Dtype::I64)?);
     let g = labels.len();
     if node_offsets.len() != g + 1 || edge_offsets.len() != g + 1 || seeds.len() != g {
         return Err(bad("tensor lengths disagree"));
@@ -323,6 +296,7 @@ mod tests {
     use super::*;
 
     #[test]
+    #[cfg_attr(not(feature = "shipped-models"), ignore = "the policy mix plans with the shipped models")]
     fn samples_are_labelled_by_the_oracle_and_depend_only_on_seed_and_index() {
         let a = sample(WorldKind::Restaurant, "cook", 7, 3, 2).unwrap();
         let b = sample(WorldKind::Restaurant, "cook", 7, 3, 2).unwrap();
@@ -336,6 +310,7 @@ mod tests {
     }
 
     #[test]
+    #[cfg_attr(not(feature = "shipped-models"), ignore = "the policy mix plans with the shipped models")]
     fn the_file_reads_back_and_foreign_files_are_refused() {
         let samples: Vec<Sample> =
             (0..3).map(|i| sample(WorldKind::Home, "living", 1, i, 2).unwrap()).collect();

@@ -1,21 +1,19 @@
 //! Persistent task sequences: tasks arrive one at a time, each from a robot's responsibilities;
 //! the terminal state of one task is the start of the next.
 
-use crate::anticipatory::ScoredCandidate;
+use crate::cost::plan_seconds;
 use crate::error::CoreError;
-use crate::gen::rng;
-use crate::policy::{Decision, Policy, StepContext};
-use crate::task::Task;
+use crate::planning::help_calls;
+use crate::planning::FAILED_TASK_COST;
+use crate::policy::{Decision, Interlude, Policy, ScoredCandidate, StepContext};
+use crate::world::gen::rng;
+use crate::world::task::Task;
 use crate::world::World;
 use courtesy_planner::State;
 use rand::seq::SliceRandom;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 use web_time::Instant;
-
-/// What a task costs when no plan is found for it, in tenths of a second (400 s: four help
-/// calls). The task is then skipped and the world left as it was.
-pub const FAILED_TASK_COST: u64 = 4000;
 
 /// One task of a sequence, as it went.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -103,15 +101,6 @@ pub fn run_sequence(
     run_sequence_with(world, robots_present, tasks, policy, seed, None)
 }
 
-/// Something a robot without tasks does between tasks: the proactive helper of Sec. VI.
-pub trait Interlude {
-    /// The robot that acts in the interlude.
-    fn robot(&self) -> &str;
-    /// Called after each task with the number of tasks done and the state; returns what the
-    /// robot does now (with its own robot acting), if anything.
-    fn after_task(&mut self, done: usize, state: &State) -> Result<Option<Decision>, CoreError>;
-}
-
 /// Runs the given tasks in order, letting `interlude` act between them.
 pub fn run_sequence_with(
     world: &World,
@@ -150,7 +139,7 @@ pub fn run_sequence_with(
         world: world.kind.name().to_string(),
         seed,
         robots: robots_present.to_vec(),
-        policy: policy.name().to_string(),
+        policy: policy.kind().name().to_string(),
         total_cost: steps.iter().map(|s| s.cost).sum(),
         help_calls: steps.iter().map(|s| s.help_calls).sum(),
         steps,
@@ -200,14 +189,14 @@ impl Frame<'_> {
         let step = match &decision {
             Some(d) => {
                 let mut r = record(self.grounded, number, &task.robot, label, d, planner_ms);
-                r.candidates = policy.explanation().to_vec();
+                r.candidates = d.candidates.clone();
                 r
             }
             None => StepRecord {
                 step: number,
                 robot: task.robot.clone(),
                 task: label,
-                cost: FAILED_TASK_COST as f64 / 10.0,
+                cost: plan_seconds(FAILED_TASK_COST),
                 help_calls: 0,
                 failed: true,
                 plan: Vec::new(),
@@ -228,12 +217,12 @@ fn record(
     planner_ms: f64,
 ) -> StepRecord {
     let plan: Vec<String> = d.plan.names(grounded.task()).into_iter().map(str::to_string).collect();
-    let help_calls = crate::sampling::help_calls(grounded, &d.plan);
+    let help_calls = help_calls(grounded, &d.plan);
     StepRecord {
         step,
         robot: robot.to_string(),
         task,
-        cost: d.plan.cost as f64 / 10.0,
+        cost: plan_seconds(d.plan.cost),
         help_calls,
         failed: false,
         plan,

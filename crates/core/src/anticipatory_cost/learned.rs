@@ -7,9 +7,10 @@
 //! go through in one call per robot. A model records the feature-schema version it was trained
 //! with; one made for another schema, world, robot or feature count is refused on load.
 
+use crate::anticipatory_cost::scene_graph::{node_count_of, scene_graph, FeatureSchema};
+use crate::anticipatory_cost::Estimator;
+use crate::cost::tenths;
 use crate::error::CoreError;
-use crate::estimate::Estimator;
-use crate::scene_graph::{node_count_of, scene_graph, FeatureSchema};
 use crate::world::{World, WorldKind};
 use courtesy_planner::State;
 use std::collections::HashMap;
@@ -23,11 +24,11 @@ type Plan = std::sync::Arc<TypedSimplePlan>;
 #[cfg(feature = "shipped-models")]
 pub fn shipped_model(kind: WorldKind, robot: &str) -> Option<&'static [u8]> {
     Some(match (kind, robot) {
-        (WorldKind::Restaurant, "cook") => include_bytes!("../../../models/restaurant/cook.onnx"),
-        (WorldKind::Restaurant, "server") => include_bytes!("../../../models/restaurant/server.onnx"),
-        (WorldKind::Restaurant, "cleaner") => include_bytes!("../../../models/restaurant/cleaner.onnx"),
-        (WorldKind::Home, "kitchen") => include_bytes!("../../../models/home/kitchen.onnx"),
-        (WorldKind::Home, "living") => include_bytes!("../../../models/home/living.onnx"),
+        (WorldKind::Restaurant, "cook") => include_bytes!("../../../../models/restaurant/cook.onnx"),
+        (WorldKind::Restaurant, "server") => include_bytes!("../../../../models/restaurant/server.onnx"),
+        (WorldKind::Restaurant, "cleaner") => include_bytes!("../../../../models/restaurant/cleaner.onnx"),
+        (WorldKind::Home, "kitchen") => include_bytes!("../../../../models/home/kitchen.onnx"),
+        (WorldKind::Home, "living") => include_bytes!("../../../../models/home/living.onnx"),
         _ => return None,
     })
 }
@@ -211,7 +212,7 @@ impl Estimator for LearnedEstimator {
             })?;
             per_robot.push(model.run(b, n, &x, &adj, &mask)?);
         }
-        // Estimators speak in tenths of a second, as the domains' costs do.
-        Ok((0..b).map(|i| per_robot.iter().map(|v| f64::from(v[i]) * 10.0).collect()).collect())
+        // The models answer in seconds; estimators speak in plan-cost units.
+        Ok((0..b).map(|i| per_robot.iter().map(|v| tenths(f64::from(v[i]))).collect()).collect())
     }
 }

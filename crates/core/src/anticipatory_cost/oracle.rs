@@ -1,28 +1,16 @@
-//! Anticipatory cost: V_ap^r(s), the expected cost for robot r of one task drawn from its
-//! responsibilities, starting from state s (the paper's Eq. 3 sums it over robots).
-//!
-//! An [`Estimator`] answers it for a batch of states. [`OracleEstimator`] computes it exactly,
-//! planning every task of r's responsibilities from s on the world's grounded task; the learned
-//! estimators approximate it and are judged against it.
+//! The exact anticipatory cost: every task of a robot's responsibilities planned from the
+//! state, weighted by its probability. The reference the learned estimators are judged against,
+//! and the labeller of their training data.
 
+use crate::anticipatory_cost::Estimator;
 use crate::error::CoreError;
-use crate::policy::plan_task;
-use crate::simulate::FAILED_TASK_COST;
-use crate::task::Task;
+use crate::planning::plan_task;
+use crate::planning::FAILED_TASK_COST;
+use crate::world::task::Task;
 use crate::world::World;
 use courtesy_planner::{Goal, Grounded, State};
 use std::collections::HashMap;
 use std::sync::Arc;
-
-/// Estimates each robot's anticipatory cost, in tenths of a second (the plan-cost unit).
-pub trait Estimator {
-    /// A short name: `oracle`, `learned`.
-    fn name(&self) -> &'static str;
-
-    /// `V_ap^r(s)` for every state (rows) and robot (columns, in the order of `robots`).
-    fn anticipatory_costs(&mut self, states: &[State], robots: &[String])
-        -> Result<Vec<Vec<f64>>, CoreError>;
-}
 
 /// The exact expectation: `V_ap^r(s) = Σ_τ P_r(τ) · cost(plan for τ from s)`, with the plan
 /// found by the same searches the robots execute ([`plan_task`]); a task with no plan counts
@@ -99,61 +87,6 @@ impl Estimator for OracleEstimator {
         robots: &[String],
     ) -> Result<Vec<Vec<f64>>, CoreError> {
         states.iter().map(|s| robots.iter().map(|r| self.value(s, r)).collect()).collect()
-    }
-}
-
-/// One estimator shared by several users (e.g. the selfish and courteous policies and the
-/// proactive helper of one benchmark sequence), so that its cache serves them all. The oracle's
-/// values depend only on the state, so sharing changes no result, only the time taken.
-pub struct Shared<E>(pub std::rc::Rc<std::cell::RefCell<E>>);
-
-impl<E> Clone for Shared<E> {
-    fn clone(&self) -> Self {
-        Shared(self.0.clone())
-    }
-}
-
-impl<E> Shared<E> {
-    /// Shares `estimator`.
-    pub fn new(estimator: E) -> Shared<E> {
-        Shared(std::rc::Rc::new(std::cell::RefCell::new(estimator)))
-    }
-}
-
-impl<E: Estimator> Estimator for Shared<E> {
-    fn name(&self) -> &'static str {
-        self.0.borrow().name()
-    }
-
-    fn anticipatory_costs(
-        &mut self,
-        states: &[State],
-        robots: &[String],
-    ) -> Result<Vec<Vec<f64>>, CoreError> {
-        self.0.borrow_mut().anticipatory_costs(states, robots)
-    }
-}
-
-impl Estimator for Box<dyn Estimator> {
-    fn name(&self) -> &'static str {
-        self.as_ref().name()
-    }
-
-    fn anticipatory_costs(
-        &mut self,
-        states: &[State],
-        robots: &[String],
-    ) -> Result<Vec<Vec<f64>>, CoreError> {
-        self.as_mut().anticipatory_costs(states, robots)
-    }
-}
-
-/// The estimator called `name` for `world`: `oracle` (exact) or `learned` (the shipped GNNs).
-pub fn estimator_named(name: &str, world: &World) -> Result<Box<dyn Estimator>, CoreError> {
-    match name {
-        "oracle" => Ok(Box::new(OracleEstimator::new(world)?)),
-        "learned" => Ok(Box::new(crate::learned::LearnedEstimator::shipped(world)?)),
-        other => Err(CoreError::UnknownEstimator(other.to_string())),
     }
 }
 

@@ -8,7 +8,7 @@
 //! call for more help than the base plan are rejected; candidates are deduplicated by terminal
 //! state.
 
-use crate::policy::{plan_with, proxy_search_portfolio};
+use crate::planning::{help_calls, plan_with, proxy_search_portfolio};
 use crate::world::{World, WorldKind};
 use courtesy_planner::{Conjunction, FactId, Goal, Grounded, Plan, State};
 use serde::Serialize;
@@ -97,11 +97,6 @@ pub fn focused_sampling(
         out.push(Candidate { augmentation: proxy.names, plan, end, help_calls: help });
     }
     out
-}
-
-/// How many `help-*` actions `plan` calls.
-pub fn help_calls(grounded: &Grounded, plan: &Plan) -> usize {
-    plan.names(grounded.task()).iter().filter(|n| n.starts_with("(help-")).count()
 }
 
 /// The objects the plan touches (named in its actions, or whose facts it changes), in the
@@ -218,7 +213,7 @@ fn state_flags(kind: WorldKind) -> &'static [&'static str] {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::policy::plan_task;
+    use crate::planning::plan_task;
 
     #[test]
     fn candidates_reach_the_goal_differ_and_start_with_the_base_plan() {

@@ -1,10 +1,10 @@
 //! The restaurant: a kitchen and a dining room joined by one door, a Cook, a Server and a
 //! Cleaner with distinct capabilities (see `domains/restaurant/domain.pddl`).
 
-use crate::fact::Fact;
-use crate::gen::{interior_points, metres, pick, rng, take, wall_slots};
-use crate::layout::{Door, Fixture, Layout, Point, Room};
-use crate::task::{Responsibilities, Task};
+use crate::world::fact::Fact;
+use crate::world::gen::{interior_points, metres, pick, rng, take, wall_slots};
+use crate::world::layout::{Door, Fixture, Layout, Point, Room};
+use crate::world::task::{Responsibilities, Task};
 use crate::world::{Object, Robot, World, WorldKind};
 use rand::Rng;
 

@@ -1,10 +1,10 @@
 //! The home: a kitchen, a living room and one to three other rooms, and two organisers with the
 //! same capabilities and different responsibilities (see `domains/home/domain.pddl`).
 
-use crate::fact::Fact;
-use crate::gen::{metres, pick, rng, take, wall_slots};
-use crate::layout::{Door, Fixture, Layout, Point, Room};
-use crate::task::{Responsibilities, Task};
+use crate::world::fact::Fact;
+use crate::world::gen::{metres, pick, rng, take, wall_slots};
+use crate::world::layout::{Door, Fixture, Layout, Point, Room};
+use crate::world::task::{Responsibilities, Task};
 use crate::world::{Object, Robot, World, WorldKind};
 use rand::seq::SliceRandom;
 use rand::Rng;

@@ -8,12 +8,12 @@
 //! neighbour is planned from the current world state on the grounded task, and rejected if no
 //! plan within the budget reaches it.
 
+use crate::anticipatory_cost::Estimator;
 use crate::error::CoreError;
-use crate::estimate::Estimator;
-use crate::gen::rng;
-use crate::policy::{plan_with, proxy_search_portfolio, Decision};
-use crate::sampling::{object_proposals, Proxy};
-use crate::simulate::Interlude;
+use crate::focused_sampling::{object_proposals, Proxy};
+use crate::planning::{plan_with, proxy_search_portfolio};
+use crate::policy::{Decision, Interlude};
+use crate::world::gen::rng;
 use crate::world::World;
 use courtesy_planner::{Cost, Goal, Grounded, Plan, State};
 use rand::Rng;
@@ -155,7 +155,7 @@ impl Proactive {
         }
         Ok(best.map(|(_, plan)| {
             let end = plan.end_state(task, start);
-            Decision { plan, end }
+            Decision { plan, end, candidates: Vec::new() }
         }))
     }
 }
@@ -194,7 +194,7 @@ impl Interlude for Proactive {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::estimate::OracleEstimator;
+    use crate::anticipatory_cost::OracleEstimator;
     use crate::world::WorldKind;
 
     #[test]

@@ -7,11 +7,13 @@
 //! from [`focused_sampling`]; the last task of a sequence has no future and is planned
 //! myopically.
 
+use crate::anticipatory_cost::Estimator;
+use crate::cost::{plan_seconds, seconds};
 use crate::error::CoreError;
-use crate::estimate::Estimator;
-use crate::policy::{plan_task, Decision, Policy, StepContext};
-use crate::sampling::{focused_sampling, Candidate, SamplingOptions};
-use serde::{Deserialize, Serialize};
+use crate::focused_sampling::{focused_sampling, Candidate, SamplingOptions};
+use crate::planning::plan_task;
+use crate::policy::{Decision, Policy, PolicyKind, ScoredCandidate, StepContext};
+use serde::Serialize;
 
 /// Whose future a policy anticipates.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -24,11 +26,11 @@ pub enum Objective {
 }
 
 impl Objective {
-    /// `selfish` or `courteous`.
-    pub fn name(self) -> &'static str {
+    /// The policy that anticipates this way.
+    pub fn kind(self) -> PolicyKind {
         match self {
-            Objective::Selfish => "selfish",
-            Objective::Courteous => "courteous",
+            Objective::Selfish => PolicyKind::Selfish,
+            Objective::Courteous => PolicyKind::Courteous,
         }
     }
 
@@ -42,39 +44,11 @@ impl Objective {
     }
 }
 
-/// One candidate as the policy scored it: the "why this plan" of a step.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ScoredCandidate {
-    /// The goal augmentation that produced it (empty: the base plan).
-    pub augmentation: Vec<String>,
-    /// Its plan, `(action arg ...)` per step.
-    pub plan: Vec<String>,
-    /// Its cost, in seconds.
-    pub cost: f64,
-    /// Help calls in it.
-    pub help_calls: usize,
-    /// `(robot, V_ap in seconds)` for each robot the objective counts.
-    pub anticipatory: Vec<(String, f64)>,
-    /// Cost plus the anticipatory costs, in seconds.
-    pub total: f64,
-    /// Whether the policy chose it.
-    pub chosen: bool,
-    /// Its terminal state (not serialised, and empty when read back: it only means something
-    /// with its grounding; the web app gets it described as facts).
-    #[serde(skip, default = "no_state")]
-    pub end: courtesy_planner::State,
-}
-
-fn no_state() -> courtesy_planner::State {
-    courtesy_planner::State::empty(0)
-}
-
 /// Selfish or courteous anticipatory planning with an estimator of `V_ap`.
 pub struct Anticipatory {
     objective: Objective,
     estimator: Box<dyn Estimator>,
     sampling: SamplingOptions,
-    last: Vec<ScoredCandidate>,
 }
 
 impl Anticipatory {
@@ -84,7 +58,7 @@ impl Anticipatory {
         estimator: Box<dyn Estimator>,
         sampling: SamplingOptions,
     ) -> Anticipatory {
-        Anticipatory { objective, estimator, sampling, last: Vec::new() }
+        Anticipatory { objective, estimator, sampling }
     }
 
     fn score(
@@ -104,10 +78,10 @@ impl Anticipatory {
                 ScoredCandidate {
                     augmentation: c.augmentation.clone(),
                     plan: c.plan.names(task).into_iter().map(str::to_string).collect(),
-                    cost: c.plan.cost as f64 / 10.0,
+                    cost: plan_seconds(c.plan.cost),
                     help_calls: c.help_calls,
-                    anticipatory: robots.iter().cloned().zip(v.iter().map(|x| x / 10.0)).collect(),
-                    total: (c.plan.cost as f64 + future) / 10.0,
+                    anticipatory: robots.iter().cloned().zip(v.iter().map(|&x| seconds(x))).collect(),
+                    total: seconds(c.plan.cost as f64 + future),
                     chosen: false,
                     end: c.end.clone(),
                 }
@@ -133,36 +107,31 @@ pub fn choose(scored: &[ScoredCandidate]) -> usize {
 }
 
 impl Policy for Anticipatory {
-    fn name(&self) -> &'static str {
-        self.objective.name()
+    fn kind(&self) -> PolicyKind {
+        self.objective.kind()
     }
 
-    /// Empty after the last task of a sequence, which is planned myopically.
-    fn explanation(&self) -> &[ScoredCandidate] {
-        &self.last
-    }
-
+    /// The decision carries the scored candidates; none after the last task of a sequence,
+    /// which is planned myopically.
     fn decide(&mut self, ctx: &StepContext<'_>) -> Result<Option<Decision>, CoreError> {
-        self.last.clear();
         let Some(base) = plan_task(ctx.grounded, ctx.state, ctx.goal) else { return Ok(None) };
         if ctx.is_last {
-            let end = base.end_state(ctx.grounded.task(), ctx.state);
-            return Ok(Some(Decision { plan: base, end }));
+            return Ok(Some(Decision::of_plan(ctx.grounded, ctx.state, base)));
         }
         let mut candidates =
             focused_sampling(ctx.world, ctx.grounded, ctx.state, ctx.goal, &base, &self.sampling);
         let mut scored = self.score(ctx, &candidates)?;
         let best = choose(&scored);
         scored[best].chosen = true;
-        self.last = scored;
         let c = candidates.swap_remove(best);
-        Ok(Some(Decision { plan: c.plan, end: c.end }))
+        Ok(Some(Decision { plan: c.plan, end: c.end, candidates: scored }))
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use courtesy_planner::State;
 
     fn scored(cost: f64, total: f64) -> ScoredCandidate {
         ScoredCandidate {
@@ -173,7 +142,7 @@ mod tests {
             anticipatory: Vec::new(),
             total,
             chosen: false,
-            end: courtesy_planner::State::empty(0),
+            end: State::empty(0),
         }
     }
 

@@ -6,12 +6,10 @@
 //! Edits have a short text form (`mvo:pan1:sink`) so a scenario fits in a URL.
 
 use crate::error::CoreError;
-use crate::fact::Fact;
-use crate::layout::{Layout, Point};
-use crate::policy::plan_task;
-use crate::task::Task;
+use crate::world::fact::Fact;
+use crate::world::layout::{Layout, Point};
+use crate::world::{home, restaurant};
 use crate::world::{Object, World, WorldKind};
-use crate::{home, restaurant};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -236,23 +234,6 @@ pub fn apply_all(world: &World, edits: &[Edit]) -> Result<World, (usize, CoreErr
     Ok(w)
 }
 
-/// The tasks of `robots` that have no plan from the world's initial state (with `robots`
-/// present): what an edit broke, to show beside it.
-pub fn unsolvable_tasks(world: &World, robots: &[String]) -> Result<Vec<Task>, CoreError> {
-    let grounded = world.grounded()?;
-    let init = world.initial_state(robots)?;
-    let mut out = Vec::new();
-    for robot in robots {
-        let start = world.with_acting(&init, robot)?;
-        for (task, _) in &world.responsibilities(robot)?.tasks {
-            if plan_task(&grounded, &start, &world.goal(task)?).is_none() {
-                out.push(task.clone());
-            }
-        }
-    }
-    Ok(out)
-}
-
 fn fixture_names(layout: &Layout) -> String {
     layout.fixtures.iter().map(|f| f.name.as_str()).collect::<Vec<_>>().join(", ")
 }
@@ -340,7 +321,7 @@ fn change(world: &World, parts: &mut Parts, edit: &Edit) -> Result<(), String> {
                 "dining-table" if kind == WorldKind::Restaurant => fresh_name(world, parts, "table", 1),
                 _ => fresh_name(world, parts, class, 2),
             };
-            parts.layout.fixtures.push(crate::layout::Fixture {
+            parts.layout.fixtures.push(crate::world::layout::Fixture {
                 name,
                 class: class.clone(),
                 room,
@@ -647,21 +628,5 @@ mod tests {
         assert!(err.to_string().contains("the cleaner cannot reach `high-shelf`"), "{err}");
         assert!(apply(&w, &edit("mvr:cleaner:sink")).is_ok());
         assert!(apply(&w, &edit("mvr:robot9:sink")).unwrap_err().to_string().contains("unknown robot"));
-    }
-
-    #[test]
-    fn a_broken_task_is_reported() {
-        let w = restaurant();
-        let robots = vec!["cleaner".to_string()];
-        let is_clean_pans = |t: &Task| t.id == "clean-item" && t.args == ["pan"];
-        assert!(!unsolvable_tasks(&w, &robots).unwrap().iter().any(is_clean_pans));
-        // Every pan on the high shelf and the Cook absent: nobody can bring one down to wash it.
-        let mut dirty = w.clone();
-        for p in w.objects.iter().filter(|o| o.class == "pan") {
-            dirty = apply(&dirty, &edit(&format!("mvo:{}:high-shelf", p.name))).unwrap();
-            dirty = apply(&dirty, &edit(&format!("set:{}:dirty:1", p.name))).unwrap();
-        }
-        let broken = unsolvable_tasks(&dirty, &robots).unwrap();
-        assert!(broken.iter().any(is_clean_pans), "{broken:?}");
     }
 }

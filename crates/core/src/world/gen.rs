@@ -1,6 +1,6 @@
 //! Helpers the world generators share: seeded draws and places along walls.
 
-use crate::layout::{Point, Room};
+use crate::world::layout::{Point, Room};
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 

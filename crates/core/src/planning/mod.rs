@@ -1,56 +1,17 @@
-//! Policies choose the plan a robot executes for its task. The myopic baseline takes the
-//! planner's plan; the anticipatory policies of the paper choose among candidate plans.
+//! Planning one task: the portfolio of searches every policy, the oracle, focused sampling and
+//! the proactive helper use, what a plan's help calls are, what a task with no plan costs, and
+//! which tasks have no plan. Costs are in [`crate::cost`]'s unit.
 
 use crate::error::CoreError;
-use crate::task::Task;
+use crate::world::task::Task;
 use crate::world::World;
-use courtesy_planner::{Algorithm, Goal, Grounded, Outcome, Plan, SearchOptions, State};
+use courtesy_planner::{Algorithm, Cost, Goal, Grounded, Outcome, Plan, SearchOptions, State};
 use std::time::Duration;
 
-/// Everything a policy may look at when choosing a plan for one task.
-pub struct StepContext<'a> {
-    /// The world.
-    pub world: &'a World,
-    /// Its grounded task.
-    pub grounded: &'a Grounded,
-    /// The current state, with the task's robot acting.
-    pub state: &'a State,
-    /// The task.
-    pub task: &'a Task,
-    /// Its goal.
-    pub goal: &'a Goal,
-    /// The robots present (who can help).
-    pub present: &'a [String],
-    /// The robots that receive tasks in this sequence (whose futures courtesy weighs): the
-    /// robots present, unless some present robot is only there to help.
-    pub tasked: &'a [String],
-    /// Whether this is the last task of the sequence (no future to anticipate).
-    pub is_last: bool,
-}
-
-/// A chosen plan and the state it ends in.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Decision {
-    /// The plan.
-    pub plan: Plan,
-    /// Its terminal state, the next task's start.
-    pub end: State,
-}
-
-/// Chooses plans.
-pub trait Policy {
-    /// A short name: `myopic`, `selfish`, `courteous`.
-    fn name(&self) -> &'static str;
-    /// The plan for the task, or `None` if none was found within the limits; an error if the
-    /// policy could not judge the candidates (e.g. its estimator failed).
-    fn decide(&mut self, ctx: &StepContext<'_>) -> Result<Option<Decision>, CoreError>;
-
-    /// The candidates the last decision weighed, scored: why it chose its plan (none for a
-    /// policy that does not choose among candidates).
-    fn explanation(&self) -> &[crate::anticipatory::ScoredCandidate] {
-        &[]
-    }
-}
+/// What a task costs when no plan is found for it, in tenths of a second (400 s: four help
+/// calls, the lab code's ratio of failure charge to help cost). The task is then skipped and
+/// the world left as it was.
+pub const FAILED_TASK_COST: Cost = 4000;
 
 /// The searches every policy (and the oracle) uses for one task, tried in turn: weighted A*
 /// (w = 2) with h_FF, close to the paper's "ff-astar" in plan cost, for the tasks it finishes
@@ -128,18 +89,51 @@ pub fn plan_with(
     None
 }
 
-/// Solves each task at least cost as the planner finds it, with no thought for the future.
-#[derive(Debug, Default, Clone)]
-pub struct Myopic;
+/// How many `help-*` actions `plan` calls.
+pub fn help_calls(grounded: &Grounded, plan: &Plan) -> usize {
+    plan.names(grounded.task()).iter().filter(|n| n.starts_with("(help-")).count()
+}
 
-impl Policy for Myopic {
-    fn name(&self) -> &'static str {
-        "myopic"
+/// The tasks of `robots` that have no plan from the world's initial state (with `robots`
+/// present): what an edit broke, to show beside it.
+pub fn unsolvable_tasks(world: &World, robots: &[String]) -> Result<Vec<Task>, CoreError> {
+    let grounded = world.grounded()?;
+    let init = world.initial_state(robots)?;
+    let mut out = Vec::new();
+    for robot in robots {
+        let start = world.with_acting(&init, robot)?;
+        for (task, _) in &world.responsibilities(robot)?.tasks {
+            if plan_task(&grounded, &start, &world.goal(task)?).is_none() {
+                out.push(task.clone());
+            }
+        }
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::world::edit::{apply, Edit};
+    use crate::world::WorldKind;
+
+    fn edit(text: &str) -> Edit {
+        text.parse().unwrap()
     }
 
-    fn decide(&mut self, ctx: &StepContext<'_>) -> Result<Option<Decision>, CoreError> {
-        let Some(plan) = plan_task(ctx.grounded, ctx.state, ctx.goal) else { return Ok(None) };
-        let end = plan.end_state(ctx.grounded.task(), ctx.state);
-        Ok(Some(Decision { plan, end }))
+    #[test]
+    fn a_broken_task_is_reported() {
+        let w = World::generate(WorldKind::Restaurant, 1);
+        let robots = vec!["cleaner".to_string()];
+        let is_clean_pans = |t: &Task| t.id == "clean-item" && t.args == ["pan"];
+        assert!(!unsolvable_tasks(&w, &robots).unwrap().iter().any(is_clean_pans));
+        // Every pan on the high shelf and the Cook absent: nobody can bring one down to wash it.
+        let mut dirty = w.clone();
+        for p in w.objects.iter().filter(|o| o.class == "pan") {
+            dirty = apply(&dirty, &edit(&format!("mvo:{}:high-shelf", p.name))).unwrap();
+            dirty = apply(&dirty, &edit(&format!("set:{}:dirty:1", p.name))).unwrap();
+        }
+        let broken = unsolvable_tasks(&dirty, &robots).unwrap();
+        assert!(broken.iter().any(is_clean_pans), "{broken:?}");
     }
 }

@@ -1,10 +1,23 @@
 //! A world: a generated layout with its robots, objects and initial state, the PDDL domain it
 //! lives in, and the one grounded task every search in it shares.
+//!
+//! Its parts: the floor plan and walking times ([`layout`]), the two generators
+//! ([`restaurant`], [`home`]), facts ([`fact`]), tasks and [`task::Responsibilities`], hand
+//! [`edit`]s, and a picture of it ([`svg`]).
+
+pub mod edit;
+pub mod fact;
+pub(crate) mod gen;
+pub mod home;
+pub mod layout;
+pub mod restaurant;
+pub mod svg;
+pub mod task;
 
 use crate::error::CoreError;
-use crate::fact::Fact;
-use crate::layout::Layout;
-use crate::task::{Responsibilities, Task};
+use crate::world::fact::Fact;
+use crate::world::layout::Layout;
+use crate::world::task::{Responsibilities, Task};
 use courtesy_pddl::{self as pddl, Source};
 use courtesy_planner::{Goal, Grounded, State};
 use serde::{Deserialize, Serialize};
@@ -33,8 +46,8 @@ impl WorldKind {
     /// The domain's PDDL text (the file under `domains/`).
     pub fn domain_text(self) -> &'static str {
         match self {
-            WorldKind::Restaurant => include_str!("../../../domains/restaurant/domain.pddl"),
-            WorldKind::Home => include_str!("../../../domains/home/domain.pddl"),
+            WorldKind::Restaurant => include_str!("../../../../domains/restaurant/domain.pddl"),
+            WorldKind::Home => include_str!("../../../../domains/home/domain.pddl"),
         }
     }
 
@@ -142,8 +155,8 @@ impl World {
     /// Draws the world of `kind` for `seed`.
     pub fn generate(kind: WorldKind, seed: u64) -> World {
         match kind {
-            WorldKind::Restaurant => crate::restaurant::generate(seed),
-            WorldKind::Home => crate::home::generate(seed),
+            WorldKind::Restaurant => crate::world::restaurant::generate(seed),
+            WorldKind::Home => crate::world::home::generate(seed),
         }
     }
 
@@ -342,8 +355,8 @@ impl World {
     /// The goal of `task` as PDDL.
     pub fn goal_text(&self, task: &Task) -> String {
         match self.kind {
-            WorldKind::Restaurant => crate::restaurant::goal(self, task),
-            WorldKind::Home => crate::home::goal(self, task),
+            WorldKind::Restaurant => crate::world::restaurant::goal(self, task),
+            WorldKind::Home => crate::world::home::goal(self, task),
         }
     }
 

@@ -5,30 +5,23 @@
 //! Unlike a benchmark sequence, a session has no known end: every robot present counts as one
 //! that will receive tasks, and no task is the last (none is planned myopically for that reason).
 
-use crate::anticipatory::{Anticipatory, Objective};
+use crate::anticipatory_cost::{Estimator, EstimatorKind, Shared};
 use crate::error::CoreError;
-use crate::estimate::{estimator_named, Estimator, Shared};
-use crate::policy::{Myopic, Policy};
-use crate::sampling::SamplingOptions;
-use crate::scenario::Scenario;
-use crate::simulate::{Frame, StepRecord};
-use crate::task::Task;
+use crate::focused_sampling::SamplingOptions;
+use crate::policy::{Policy, PolicyKind};
+use crate::run::scenario::Scenario;
+use crate::run::sequence::{Frame, StepRecord};
+use crate::world::task::Task;
 use crate::world::World;
 use courtesy_planner::{Grounded, State};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
-/// The policies a session can compare, in the order they are shown.
-pub const POLICIES: [&str; 3] = ["myopic", "selfish", "courteous"];
-
-/// The estimators of anticipatory cost a session can use.
-pub const ESTIMATORS: [&str; 2] = ["oracle", "learned"];
-
 /// One policy's step, with what it takes to show it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StepView {
     /// The policy.
-    pub policy: String,
+    pub policy: PolicyKind,
     /// Task, plan, cost, help calls, planning time.
     pub record: StepRecord,
     /// The true facts after each action of the plan (the first entry: before it).
@@ -55,16 +48,16 @@ pub struct Session {
 }
 
 impl Session {
-    /// A session in `world` with `present` robots, comparing `policies` (names from
-    /// [`POLICIES`]); the anticipatory ones estimate with `estimator` (from [`ESTIMATORS`]).
+    /// A session in `world` with `present` robots, comparing `policies`; the anticipatory ones
+    /// estimate with `estimator`.
     pub fn new(
         world: World,
         present: Vec<String>,
-        policies: &[&str],
-        estimator: &str,
+        policies: &[PolicyKind],
+        estimator: EstimatorKind,
         sampling: SamplingOptions,
     ) -> Result<Session, CoreError> {
-        Self::with_estimator(world, present, policies, &mut |w| estimator_named(estimator, w), sampling)
+        Self::with_estimator(world, present, policies, &mut |w| estimator.build(w), sampling)
     }
 
     /// As [`Session::new`], the anticipatory policies estimating with what `make_estimator`
@@ -73,7 +66,7 @@ impl Session {
     pub fn with_estimator(
         world: World,
         present: Vec<String>,
-        policies: &[&str],
+        policies: &[PolicyKind],
         make_estimator: &mut MakeEstimator<'_>,
         sampling: SamplingOptions,
     ) -> Result<Session, CoreError> {
@@ -88,19 +81,15 @@ impl Session {
         // One estimator for both anticipatory policies: the oracle's cache then serves both.
         let mut shared: Option<Shared<Box<dyn Estimator>>> = None;
         let mut tracks = Vec::new();
-        for &name in policies {
-            let policy: Box<dyn Policy> = match name {
-                "myopic" => Box::new(Myopic),
-                "selfish" | "courteous" => {
-                    let objective = if name == "selfish" { Objective::Selfish } else { Objective::Courteous };
-                    let estimator = match &shared {
-                        Some(e) => e.clone(),
-                        None => shared.insert(Shared::new(make_estimator(&world)?)).clone(),
-                    };
-                    Box::new(Anticipatory::new(objective, Box::new(estimator), sampling.clone()))
-                }
-                other => return Err(CoreError::UnknownPolicy(other.to_string())),
+        for &kind in policies {
+            let estimator = || -> Result<Box<dyn Estimator>, CoreError> {
+                let shared = match &shared {
+                    Some(e) => e.clone(),
+                    None => shared.insert(Shared::new(make_estimator(&world)?)).clone(),
+                };
+                Ok(Box::new(shared))
             };
+            let policy = kind.build(estimator, &sampling)?;
             tracks.push(Track { policy, states: vec![start.clone()] });
         }
         Ok(Session { world, grounded, present, tracks })
@@ -109,13 +98,13 @@ impl Session {
     /// The session of `scenario` with its tasks already stepped (all policies).
     pub fn replay(
         scenario: &Scenario,
-        policies: &[&str],
+        policies: &[PolicyKind],
         sampling: SamplingOptions,
     ) -> Result<(Session, Vec<Vec<StepView>>), CoreError> {
         let world = scenario.world()?;
         scenario.check(&world)?;
         let mut session =
-            Session::new(world, scenario.robots.clone(), policies, &scenario.estimator, sampling)?;
+            Session::new(world, scenario.robots.clone(), policies, scenario.estimator, sampling)?;
         let steps = scenario.tasks.iter().map(|t| session.step(t)).collect::<Result<Vec<_>, _>>()?;
         Ok((session, steps))
     }
@@ -130,9 +119,17 @@ impl Session {
         self.tracks.first().map_or(0, |t| t.states.len() - 1)
     }
 
-    /// The policies' names, in order.
-    pub fn policies(&self) -> Vec<&'static str> {
-        self.tracks.iter().map(|t| t.policy.name()).collect()
+    /// The policies, in order.
+    pub fn policies(&self) -> Vec<PolicyKind> {
+        self.tracks.iter().map(|t| t.policy.kind()).collect()
+    }
+
+    /// The position of `policy`'s world among the session's tracks.
+    pub fn track(&self, policy: PolicyKind) -> Result<usize, CoreError> {
+        self.tracks
+            .iter()
+            .position(|t| t.policy.kind() == policy)
+            .ok_or_else(|| CoreError::PolicyNotInSession(policy.to_string()))
     }
 
     /// The current state of policy `track`'s world.
@@ -146,7 +143,7 @@ impl Session {
     }
 
     /// The PDDL problem of `task` from the current state of policy `track` (with the domain of
-    /// [`crate::WorldKind::domain_text`], what Fast Downward or VAL would be given).
+    /// [`crate::world::WorldKind::domain_text`], what Fast Downward or VAL would be given).
     pub fn problem_text(&self, track: usize, task: &Task) -> Result<String, CoreError> {
         let state = self.tracks[track].states.last().expect("a track has a state");
         self.world.problem_text(&self.world.with_acting(state, &task.robot)?, task)
@@ -193,7 +190,7 @@ impl Session {
         let candidate_ends =
             record.candidates.iter().map(|c| self.world.describe(&c.end)).collect::<Result<Vec<_>, _>>()?;
         t.states.push(end);
-        Ok(StepView { policy: t.policy.name().to_string(), record, trajectory, candidate_ends })
+        Ok(StepView { policy: t.policy.kind(), record, trajectory, candidate_ends })
     }
 
     /// Takes back the last step of every policy; false if there was none.
@@ -213,13 +210,16 @@ impl Session {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::estimate::OracleEstimator;
+    use crate::anticipatory_cost::OracleEstimator;
     use crate::world::WorldKind;
+
+    const POLICIES: [PolicyKind; 3] = PolicyKind::ALL;
+    const ORACLE: EstimatorKind = EstimatorKind::Oracle;
 
     fn session(present: &[&str]) -> Session {
         let world = World::generate(WorldKind::Restaurant, 2);
         let present = present.iter().map(|s| s.to_string()).collect();
-        Session::new(world, present, &POLICIES, "oracle", SamplingOptions::default()).unwrap()
+        Session::new(world, present, &POLICIES, ORACLE, SamplingOptions::default()).unwrap()
     }
 
     #[test]
@@ -228,7 +228,7 @@ mod tests {
         let task = s.world().task("cook", "make-oats", &[]).unwrap();
         let before: Vec<Vec<String>> = (0..3).map(|i| s.facts(i).unwrap()).collect();
         let views = s.step(&task).unwrap();
-        assert_eq!(views.iter().map(|v| v.policy.as_str()).collect::<Vec<_>>(), POLICIES);
+        assert_eq!(views.iter().map(|v| v.policy).collect::<Vec<_>>(), POLICIES);
         for (i, v) in views.iter().enumerate() {
             assert!(!v.record.failed);
             assert_eq!(v.trajectory.len(), v.record.plan.len() + 1);
@@ -256,8 +256,8 @@ mod tests {
         let scenario = Scenario::decode(text).unwrap();
         let (_, a) = Session::replay(&scenario, &POLICIES, SamplingOptions::default()).unwrap();
         let (_, b) = Session::replay(&scenario, &POLICIES, SamplingOptions::default()).unwrap();
-        let key = |steps: &[Vec<StepView>]| -> Vec<(String, f64, Vec<String>)> {
-            steps.iter().flatten().map(|v| (v.policy.clone(), v.record.cost, v.record.plan.clone())).collect()
+        let key = |steps: &[Vec<StepView>]| -> Vec<(PolicyKind, f64, Vec<String>)> {
+            steps.iter().flatten().map(|v| (v.policy, v.record.cost, v.record.plan.clone())).collect()
         };
         assert_eq!(key(&a), key(&b));
         assert_eq!(a.len(), 3);
@@ -269,41 +269,26 @@ mod tests {
         // which step is last, so it is compared on the others.
         let world = World::generate(WorldKind::Restaurant, 5);
         let present: Vec<String> = world.robot_ids();
-        let tasks = crate::simulate::draw_sequence(&world, &present, 2, 5).unwrap();
+        let tasks = crate::run::sequence::draw_sequence(&world, &present, 2, 5).unwrap();
         let mut s =
-            Session::new(world.clone(), present.clone(), &POLICIES, "oracle", SamplingOptions::default())
+            Session::new(world.clone(), present.clone(), &POLICIES, ORACLE, SamplingOptions::default())
                 .unwrap();
         let stepped: Vec<Vec<StepView>> = tasks.iter().map(|t| s.step(t).unwrap()).collect();
-        for (p, name) in POLICIES.iter().enumerate() {
-            let mut policy: Box<dyn Policy> = match *name {
-                "myopic" => Box::new(Myopic),
-                other => {
-                    let objective =
-                        if other == "selfish" { Objective::Selfish } else { Objective::Courteous };
-                    let oracle = OracleEstimator::new(&world).unwrap();
-                    Box::new(Anticipatory::new(objective, Box::new(oracle), SamplingOptions::default()))
-                }
-            };
-            let run = crate::simulate::run_sequence(&world, &present, &tasks, policy.as_mut(), 5).unwrap();
+        for (p, kind) in POLICIES.into_iter().enumerate() {
+            let oracle =
+                || -> Result<Box<dyn Estimator>, CoreError> { Ok(Box::new(OracleEstimator::new(&world)?)) };
+            let mut policy = kind.build(oracle, &SamplingOptions::default()).unwrap();
+            let run =
+                crate::run::sequence::run_sequence(&world, &present, &tasks, policy.as_mut(), 5).unwrap();
             for (i, step) in run.steps.iter().enumerate().take(tasks.len() - 1) {
                 let v = &stepped[i][p].record;
-                assert_eq!((v.cost, &v.plan), (step.cost, &step.plan), "{name}, step {}", i + 1);
+                assert_eq!((v.cost, &v.plan), (step.cost, &step.plan), "{kind}, step {}", i + 1);
             }
         }
     }
 
     #[test]
-    fn unknown_names_are_refused() {
-        let world = World::generate(WorldKind::Restaurant, 2);
-        let robots = vec!["cook".to_string()];
-        let err = |p: &[&str], e: &str| {
-            Session::new(world.clone(), robots.clone(), p, e, SamplingOptions::default())
-                .err()
-                .unwrap()
-                .to_string()
-        };
-        assert!(err(&["greedy"], "oracle").contains("unknown policy `greedy`"));
-        assert!(err(&["courteous"], "psychic").contains("`psychic`"));
+    fn absent_robots_are_refused() {
         let mut s = session(&["cook"]);
         let task = s.world().task("server", "clear-table", &["table1".into()]).unwrap();
         assert!(s.step(&task).unwrap_err().to_string().contains("`server` is not present"));

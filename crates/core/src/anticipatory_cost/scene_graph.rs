@@ -14,7 +14,7 @@ use std::collections::HashMap;
 use std::sync::OnceLock;
 
 /// The schema the shipped models were trained with.
-pub const SCHEMA_TEXT: &str = include_str!("../../../models/scene-graph.json");
+pub const SCHEMA_TEXT: &str = include_str!("../../../../models/scene-graph.json");
 
 /// Metres per unit of the position features.
 const POSITION_SCALE: f64 = 10.0;
@@ -164,7 +164,7 @@ fn words(fact: &str) -> Vec<&str> {
 /// Rooms whose walls pass through the door's middle.
 fn door_rooms(world: &World) -> Vec<(usize, usize)> {
     let rooms = &world.layout.rooms;
-    let on_wall = |r: &crate::layout::Room, x: f64, y: f64| {
+    let on_wall = |r: &crate::world::layout::Room, x: f64, y: f64| {
         let eps = 1e-6;
         let inside_x = x >= r.min.x - eps && x <= r.max.x + eps;
         let inside_y = y >= r.min.y - eps && y <= r.max.y + eps;

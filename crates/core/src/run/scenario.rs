@@ -7,11 +7,11 @@
 //! and `&est=oracle` when the anticipatory policies use the exact estimator instead of the
 //! learned one (the default).
 
-use crate::edit::{apply_all, Edit};
+use crate::anticipatory_cost::EstimatorKind;
 use crate::error::CoreError;
-use crate::gen::rng;
-use crate::session::ESTIMATORS;
-use crate::task::Task;
+use crate::world::edit::{apply_all, Edit};
+use crate::world::gen::rng;
+use crate::world::task::Task;
 use crate::world::{World, WorldKind};
 use rand::Rng;
 use serde::{Deserialize, Serialize};
@@ -29,25 +29,18 @@ pub struct Scenario {
     pub robots: Vec<String>,
     /// The tasks given, in order.
     pub tasks: Vec<Task>,
-    /// The anticipatory policies' estimator, from [`ESTIMATORS`].
-    pub estimator: String,
+    /// The anticipatory policies' estimator.
+    pub estimator: EstimatorKind,
 }
 
 /// The estimator a scenario uses unless it says otherwise.
-pub const DEFAULT_ESTIMATOR: &str = "learned";
+pub const DEFAULT_ESTIMATOR: EstimatorKind = EstimatorKind::Learned;
 
 impl Scenario {
     /// The generated world of `kind` for `seed`, unedited, with every robot present and no tasks.
     pub fn new(kind: WorldKind, seed: u64) -> Scenario {
         let robots = World::generate(kind, seed).robot_ids();
-        Scenario {
-            kind,
-            seed,
-            edits: Vec::new(),
-            robots,
-            tasks: Vec::new(),
-            estimator: DEFAULT_ESTIMATOR.into(),
-        }
+        Scenario { kind, seed, edits: Vec::new(), robots, tasks: Vec::new(), estimator: DEFAULT_ESTIMATOR }
     }
 
     /// The edited world. An edit that fails is named by its position.
@@ -119,7 +112,7 @@ impl Scenario {
         };
         let (mut kind, mut seed, mut robots, mut edits, mut tasks) =
             (None, None, None, Vec::new(), Vec::new());
-        let mut estimator = DEFAULT_ESTIMATOR.to_string();
+        let mut estimator = DEFAULT_ESTIMATOR;
         for pair in text.split('&').filter(|p| !p.is_empty()) {
             let (key, value) = pair.split_once('=').ok_or_else(|| bad(pair, "expected key=value"))?;
             match key {
@@ -145,10 +138,8 @@ impl Scenario {
                         .collect::<Result<_, _>>()?
                 }
                 "est" => {
-                    if !ESTIMATORS.contains(&value) {
-                        return Err(bad(pair, "the estimator is `learned` or `oracle`"));
-                    }
-                    estimator = value.to_string()
+                    estimator =
+                        value.parse().map_err(|_| bad(pair, "the estimator is `learned` or `oracle`"))?
                 }
                 _ => {
                     return Err(bad(
@@ -208,10 +199,10 @@ mod tests {
         );
         assert_eq!(s.encode(), text);
         assert_eq!(Scenario::decode(&format!("#{text}")).unwrap(), s);
-        assert_eq!(s.estimator, "learned");
+        assert_eq!(s.estimator, EstimatorKind::Learned);
         let s = Scenario::decode("w=home&s=2&est=oracle").unwrap();
         assert_eq!(s.robots, ["kitchen", "living"]);
-        assert_eq!(s.estimator, "oracle");
+        assert_eq!(s.estimator, EstimatorKind::Oracle);
         assert_eq!(s.encode(), "w=home&s=2&r=kitchen.living&est=oracle");
         assert_eq!(Scenario::decode(&s.encode()).unwrap(), s);
     }

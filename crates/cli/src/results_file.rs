@@ -1,0 +1,122 @@
+//! The resumable results file of `courtesy bench`: a header line with the settings, then one
+//! JSON line per finished sequence, appended as soon as it finishes, so an interrupted run
+//! resumes where it stopped and a longer run reuses a shorter one's sequences.
+
+use crate::load::Failure;
+use courtesy_core::run::experiment::SequenceRecord;
+use courtesy_core::EstimatorKind;
+use serde::{Deserialize, Serialize};
+use std::fs::File;
+use std::io::{BufRead, Write as _};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+/// The first line of a results file: the settings its sequences were run with.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Header {
+    /// The world kind's name.
+    pub world: String,
+    /// The setting's name.
+    pub config: String,
+    /// The robots present.
+    pub present: Vec<String>,
+    /// The robots tasked.
+    pub tasked: Vec<String>,
+    /// The arms' names.
+    pub runs: Vec<String>,
+    /// Tasks per tasked robot.
+    pub tasks_per_robot: usize,
+    /// The first sequence's seed.
+    pub seed: u64,
+    /// The estimator.
+    pub estimator: EstimatorKind,
+    /// Focused sampling's most proxies per step.
+    pub max_proxies: usize,
+    /// Absent from results files written before the option existed, which used 4.
+    #[serde(default = "default_placements")]
+    pub placements_per_object: usize,
+    /// The proactive helper's iterations (0 without a helper).
+    pub anneal_iterations: usize,
+}
+
+fn default_placements() -> usize {
+    4
+}
+
+/// An open results file: its finished sequences, and where new ones are appended.
+pub struct ResultsFile {
+    path: PathBuf,
+    file: Mutex<File>,
+    /// Every finished sequence in the file, by seed, including those outside this run's range.
+    pub done: Vec<SequenceRecord>,
+}
+
+impl ResultsFile {
+    /// Opens `path` for `header`, keeping the finished sequences of an earlier run of the same
+    /// settings (unless `fresh`), and rewrites it without incomplete lines, atomically.
+    pub fn open(path: &Path, header: &Header, fresh: bool) -> Result<ResultsFile, Failure> {
+        let mut done = read(path, header, fresh)?;
+        done.sort_by_key(|r| r.seed);
+        done.dedup_by_key(|r| r.seed);
+        let write_err = |e: std::io::Error| Failure::input(format!("cannot write `{}`: {e}", path.display()));
+        let temporary = path.with_extension("jsonl.tmp");
+        {
+            let mut out = File::create(&temporary).map_err(write_err)?;
+            writeln!(out, "{}", serde_json::to_string(header).expect("json")).map_err(write_err)?;
+            for r in &done {
+                writeln!(out, "{}", serde_json::to_string(r).expect("json")).map_err(write_err)?;
+            }
+            out.sync_all().map_err(write_err)?;
+        }
+        std::fs::rename(&temporary, path).map_err(write_err)?;
+        let file = std::fs::OpenOptions::new().append(true).open(path).map_err(write_err)?;
+        Ok(ResultsFile { path: path.to_path_buf(), file: Mutex::new(file), done })
+    }
+
+    /// Appends a finished sequence (from any thread).
+    pub fn append(&self, record: &SequenceRecord) -> Result<(), Failure> {
+        let line = serde_json::to_string(record).expect("json");
+        let mut f = self.file.lock().expect("results file lock");
+        writeln!(f, "{line}")
+            .and_then(|_| f.flush())
+            .map_err(|e| Failure::input(format!("cannot write `{}`: {e}", self.path.display())))
+    }
+}
+
+/// The records already on disk for these settings.
+fn read(path: &Path, header: &Header, fresh: bool) -> Result<Vec<SequenceRecord>, Failure> {
+    if fresh || !path.exists() {
+        return Ok(Vec::new());
+    }
+    let file =
+        File::open(path).map_err(|e| Failure::input(format!("cannot read `{}`: {e}", path.display())))?;
+    let mut lines = std::io::BufReader::new(file).lines();
+    let first = match lines.next() {
+        Some(line) => line.map_err(|e| Failure::input(format!("cannot read `{}`: {e}", path.display())))?,
+        None => return Ok(Vec::new()),
+    };
+    let found: Header = serde_json::from_str(&first).map_err(|e| {
+        Failure::input(format!(
+            "`{}` line 1 is not a results header ({e}); delete it or pass --fresh",
+            path.display()
+        ))
+    })?;
+    if &found != header {
+        return Err(Failure::input(format!(
+            "`{}` holds results for other settings ({}); pass --fresh to discard them or --out to use another directory",
+            path.display(),
+            serde_json::to_string(&found).expect("json")
+        )));
+    }
+    let mut records = Vec::new();
+    for (i, line) in lines.enumerate() {
+        let line = line.map_err(|e| Failure::input(format!("cannot read `{}`: {e}", path.display())))?;
+        // A line cut short by an interrupted run, or missing an arm, is simply run again.
+        match serde_json::from_str::<SequenceRecord>(&line) {
+            Ok(r) if header.runs.iter().all(|name| r.runs.contains_key(name)) => records.push(r),
+            _ if line.trim().is_empty() => {}
+            _ => eprintln!("{}: line {} is incomplete; that sequence runs again", path.display(), i + 2),
+        }
+    }
+    Ok(records)
+}
