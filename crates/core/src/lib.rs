@@ -12,7 +12,7 @@
 //! - [`anticipatory_cost`]: `V_ap^r(s)` behind the [`Estimator`] trait — exact
 //!   ([`anticipatory_cost::oracle`]) or learned (one GNN per robot over the
 //!   [`anticipatory_cost::scene_graph`], feature `learned`);
-//! - [`focused_sampling`]: the candidate plans of one task (Sec. V-A);
+//! - [`focused_sampling`](mod@focused_sampling): the candidate plans of one task (Sec. V-A);
 //! - [`policy`]: [`Policy`] — myopic, selfish (Eq. 2) and courteous (Eq. 3, Alg. 1) in
 //!   [`policy::anticipatory`], and the [`policy::proactive`] helper;
 //! - [`run`]: persistent sequences, interactive sessions and their scenarios, the paper's

@@ -3,6 +3,8 @@
 //! reader can stop at any layer and have read everything it rests on. This test reads the
 //! sources and fails on an import from a later layer, or on a cycle among the files of a layer.
 
+#![cfg(not(target_arch = "wasm32"))]
+
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 

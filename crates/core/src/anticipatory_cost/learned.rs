@@ -3,7 +3,7 @@
 //! `tract-onnx`, natively and in the browser alike.
 //!
 //! A model takes padded batches — `x` [B, N, F] node features, `adj` [B, N, N] adjacency,
-//! `mask` [B, N] real nodes — and gives `V_ap` in seconds [B]. All candidate states of a step
+//! `mask` [B, N] real nodes — and gives `V_ap` in seconds, `[B]`. All candidate states of a step
 //! go through in one call per robot. A model records the feature-schema version it was trained
 //! with; one made for another schema, world, robot or feature count is refused on load.
 

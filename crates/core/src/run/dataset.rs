@@ -22,8 +22,8 @@
 //! | `node_offsets` | I64 | [G + 1] | graph g's nodes are rows `node_offsets[g]..node_offsets[g+1]` |
 //! | `edges` | I64 | [E, 2] | undirected edges, node indices local to their graph |
 //! | `edge_offsets` | I64 | [G + 1] | graph g's edges are rows `edge_offsets[g]..edge_offsets[g+1]` |
-//! | `labels` | F32 | [G] | `V_ap^r(s)` in seconds |
-//! | `world_seeds` | I64 | [G] | the world each state is from (split by this) |
+//! | `labels` | F32 | `[G]` | `V_ap^r(s)` in seconds |
+//! | `world_seeds` | I64 | `[G]` | the world each state is from (split by this) |
 //!
 //! The header's `__metadata__` holds `format` (`courtesy-scene-graphs/1`), `schema_version`,
 //! `features` (comma-separated names), `world`, `robot`, `seed`.
