@@ -49,7 +49,7 @@ fn with_the_server_present_the_courteous_cook_moves_cooked_food_off_the_stove() 
         let world = World::generate(WorldKind::Restaurant, seed);
         let tasks = [
             world.task("cook", "make-oats", &[]).unwrap(),
-            world.task("server", "clear-table", &[]).unwrap(),
+            world.task("server", "clear-table", &["table1".into()]).unwrap(),
         ];
         let [myopic, courteous] = pan_places(&world, &["cook", "server"], &tasks);
         myopic_on_stove += usize::from(myopic.as_deref() == Some("stove"));

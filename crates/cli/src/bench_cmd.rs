@@ -130,6 +130,11 @@ pub fn run(args: &BenchArgs) -> Result<(String, i32), Failure> {
     seed_end(args.seed, sequences)?;
     std::fs::create_dir_all(&args.out)
         .map_err(|e| Failure::input(format!("cannot create `{}`: {e}", args.out.display())))?;
+    for (option, path) in [("--json", &args.json), ("--csv", &args.csv)] {
+        if let Some(path) = path {
+            crate::load::check_output(option, path)?;
+        }
+    }
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.threads.unwrap_or(0))
         .build()
@@ -169,6 +174,12 @@ fn settings(args: &BenchArgs, world: &World) -> Result<Vec<Setting>, Failure> {
 /// count its anticipatory cost twice).
 pub fn check_robots(world: &World, robots: &[String]) -> Result<(), Failure> {
     for (i, r) in robots.iter().enumerate() {
+        if r.is_empty() {
+            return Err(Failure::input(format!(
+                "--robots {}: an empty robot name (two commas, or one at an end)",
+                robots.join(",")
+            )));
+        }
         world.robot(r).map_err(|e| Failure::input(e.to_string()))?;
         if robots[..i].contains(r) {
             return Err(Failure::input(format!("robot `{r}` is named twice in --robots")));

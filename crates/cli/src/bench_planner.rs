@@ -187,7 +187,15 @@ fn summary(rows: &[Row]) -> String {
 /// Runs `bench-planner`.
 pub fn run(args: &BenchArgs) -> Result<(String, i32), Failure> {
     let instances = read_csv(&args.suite.join("instances.csv"))?;
-    let reference = read_csv(&args.suite.join("results.csv")).unwrap_or_default();
+    // The reference figures are optional; a file that is there but does not read is an error.
+    let results = args.suite.join("results.csv");
+    let reference = if results.exists() { read_csv(&results)? } else { Vec::new() };
+    if reference.first().is_some_and(|r| !r.contains_key("domain") || !r.contains_key("problem")) {
+        return Err(Failure::input(format!(
+            "`{}` is not a results table: its first line must name the columns, domain and problem among them",
+            results.display()
+        )));
+    }
     let mut rows = Vec::new();
     for inst in &instances {
         let name =
@@ -222,6 +230,14 @@ pub fn run(args: &BenchArgs) -> Result<(String, i32), Failure> {
         eprintln!("{} in {:.1} ms", row.outcome, row.total_ms());
         rows.push(row);
     }
+    if rows.is_empty() {
+        return Err(Failure::input(match &args.filter {
+            Some(f) => format!("no instance of `{}` matches --filter {f}", args.suite.display()),
+            None => format!("`{}` lists no instances", args.suite.join("instances.csv").display()),
+        }));
+    }
+    let failed: Vec<String> =
+        rows.iter().filter(|r| r.outcome == "error").map(|r| format!("{}/{}", r.domain, r.problem)).collect();
     let table = table(&rows);
     let summary = summary(&rows);
     if let Some(path) = &args.markdown {
@@ -242,6 +258,13 @@ pub fn run(args: &BenchArgs) -> Result<(String, i32), Failure> {
         let text = serde_json::to_string_pretty(&json!({"instances": items})).expect("json");
         std::fs::write(path, text)
             .map_err(|e| Failure::input(format!("cannot write `{}`: {e}", path.display())))?;
+    }
+    if !failed.is_empty() {
+        // The figures above leave those instances out; the run as a whole did not succeed.
+        return Ok((
+            format!("{table}\n{summary}could not run: {}\n", failed.join(", ")),
+            crate::load::exit::INPUT,
+        ));
     }
     Ok((format!("{table}\n{summary}"), 0))
 }

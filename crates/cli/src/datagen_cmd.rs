@@ -56,6 +56,7 @@ pub fn run(args: &DatagenArgs) -> Result<(String, i32), Failure> {
     if args.states == 0 || args.chunk == 0 || args.states_per_world == 0 {
         return Err(input("--states, --chunk and --states-per-world must be at least 1"));
     }
+    crate::load::check_output("--out", &args.out)?;
     let info = DatasetInfo { kind, robot: args.robot.clone(), seed: args.seed };
     let parts = PathBuf::from(format!("{}.parts", args.out.display()));
     let stamp =

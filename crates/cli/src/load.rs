@@ -30,6 +30,23 @@ pub mod exit {
     pub const INVALID_PLAN: i32 = 4;
 }
 
+/// Checks, before any work, that `path` (given as `option`) can be written: its folder exists
+/// and it is not a folder itself. A long run should not fail only at its end.
+pub fn check_output(option: &str, path: &Path) -> Result<(), Failure> {
+    let folder = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    if !folder.is_dir() {
+        return Err(Failure::input(format!(
+            "{option} {}: the folder `{}` does not exist",
+            path.display(),
+            folder.display()
+        )));
+    }
+    if path.is_dir() {
+        return Err(Failure::input(format!("{option} {}: is a folder, not a file", path.display())));
+    }
+    Ok(())
+}
+
 impl Failure {
     /// An input error.
     pub fn input(message: String) -> Failure {

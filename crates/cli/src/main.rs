@@ -21,6 +21,7 @@ mod world_cmd;
 
 use clap::{Parser, Subcommand};
 use courtesy_planner::{Algorithm, HeuristicKind, SearchOptions};
+use std::io::Write as _;
 use std::process::ExitCode;
 use std::time::Duration;
 
@@ -71,8 +72,8 @@ pub struct SearchArgs {
     /// Heuristic: ff, add, max or blind. A* with ff is the paper's "ff-astar".
     #[arg(long, default_value = "ff")]
     pub heuristic: HeuristicKind,
-    /// Give up after this many expansions.
-    #[arg(long, default_value_t = 5_000_000)]
+    /// Give up after this many expansions (at least 1).
+    #[arg(long, default_value_t = 5_000_000, value_parser = clap::value_parser!(u64).range(1..))]
     pub max_expansions: u64,
     /// Give up after this many seconds.
     #[arg(long, default_value_t = 300.0, value_parser = parse_seconds)]
@@ -125,20 +126,36 @@ fn main() -> ExitCode {
         Command::Datagen(a) => datagen_cmd::run(a),
         Command::Model(a) => model_cmd::run(a),
     };
-    match result {
-        Ok((out, code)) => {
-            print!("{out}");
-            ExitCode::from(code as u8)
-        }
+    let (stdout, code, stderr) = match result {
+        Ok((out, code)) => (out, code, String::new()),
         Err(f) => {
-            if json {
-                println!("{}", serde_json::to_string_pretty(&f.json).expect("json"));
+            let out = if json {
+                serde_json::to_string_pretty(&f.json).expect("json") + "\n"
+            } else {
+                String::new()
+            };
+            let mut message = f.message;
+            if !message.ends_with('\n') {
+                message.push('\n');
             }
-            eprint!("{}", f.message);
-            if !f.message.ends_with('\n') {
-                eprintln!();
-            }
-            ExitCode::from(f.code as u8)
+            (out, f.code, message)
+        }
+    };
+    let _ = std::io::stderr().write_all(stderr.as_bytes());
+    ExitCode::from(emit(&stdout, code) as u8)
+}
+
+/// Writes the command's output; the exit code to end with. A reader that closed the pipe
+/// early (`courtesy plan ... | head -1`) wanted no more: that ends quietly with the command's
+/// own code. Any other failure to write (a full disk) is an input error, said on stderr.
+fn emit(out: &str, code: i32) -> i32 {
+    let mut stdout = std::io::stdout().lock();
+    match stdout.write_all(out.as_bytes()).and_then(|()| stdout.flush()) {
+        Ok(()) => code,
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => code,
+        Err(e) => {
+            let _ = writeln!(std::io::stderr(), "cannot write the output: {e}");
+            load::exit::INPUT
         }
     }
 }

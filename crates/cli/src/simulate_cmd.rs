@@ -173,7 +173,10 @@ fn policy_for(args: &SimulateArgs, world: &World) -> Result<Box<dyn Policy>, Fai
 fn summary(args: &SimulateArgs, kind: WorldKind, robots: &[String]) -> Result<(String, i32), Failure> {
     let clock = std::time::Instant::now();
     let mut results = Vec::new();
-    for seed in args.seed..args.seed + args.sequences {
+    let end = args.seed.checked_add(args.sequences).ok_or_else(|| {
+        Failure::input(format!("--seed {} plus {} sequences overflows", args.seed, args.sequences))
+    })?;
+    for seed in args.seed..end {
         let world = World::generate(kind, seed);
         let mut policy = policy_for(args, &world)?;
         let r = simulate(&world, robots, args.tasks_per_robot, policy.as_mut(), seed)

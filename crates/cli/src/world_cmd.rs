@@ -51,6 +51,7 @@ pub fn run(args: &WorldArgs) -> Result<(String, i32), Failure> {
     let kind: WorldKind = args.kind.parse().map_err(fail)?;
     let world = World::generate(kind, args.seed);
     let present = if args.robots.is_empty() { world.robot_ids() } else { args.robots.clone() };
+    crate::bench_cmd::check_robots(&world, &present)?;
     let mut out = String::new();
     if let Some(path) = &args.svg {
         write(path, &svg::render(&world, None))?;

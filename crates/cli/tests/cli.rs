@@ -497,3 +497,125 @@ fn simulate_scenario_uses_the_scenarios_estimator_unless_told() {
     assert_eq!(code, 1);
     assert!(stderr.contains("unknown estimator `psychic`"), "{stderr}");
 }
+
+#[test]
+fn usage_errors_exit_1_in_every_verb_and_help_exits_0() {
+    let (d, p) = kitchen();
+    for args in [
+        vec!["plan", "--domain", &d, "--problem", &p, "--search", "dfs"],
+        vec!["plan", "--domain", &d, "--problem", &p, "--time-limit", "0"],
+        vec!["plan", "--domain", &d, "--problem", &p, "--max-expansions", "0"],
+        vec!["plan", "--domain", &d],
+        vec!["validate", "--domain", &d, "--problem", &p],
+        vec!["bench-planner", "--repeat", "x"],
+        vec!["world", "--kind", "castle"],
+        vec!["simulate", "--world", "home", "--scenario", "w=home&s=1"],
+        vec!["simulate", "--world", "home", "--policy", "polite"],
+        vec!["bench", "--world", "home", "--estimator", "psychic"],
+        vec!["datagen", "--world", "home"],
+        vec!["model", "--robot", "cook"],
+        vec!["fly"],
+    ] {
+        let (code, _, stderr) = run(&args);
+        assert_eq!(code, 1, "{args:?}: {stderr}");
+        assert!(!stderr.trim().is_empty(), "{args:?} said nothing");
+    }
+    let (code, stdout, _) = run(&["plan", "--help"]);
+    assert_eq!(code, 0);
+    assert!(stdout.contains("--max-expansions"), "{stdout}");
+}
+
+#[test]
+fn a_closed_stdout_ends_quietly_and_a_full_disk_is_reported() {
+    use std::process::Stdio;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_courtesy"))
+        .args(["world", "--kind", "restaurant", "--json"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    if let Ok(full) = std::fs::File::create("/dev/full") {
+        let out = Command::new(env!("CARGO_BIN_EXE_courtesy"))
+            .args(["world", "--kind", "home"])
+            .stdout(full)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8(out.stderr).unwrap();
+        assert_eq!(out.status.code(), Some(1), "{stderr}");
+        assert!(stderr.contains("cannot write the output"), "{stderr}");
+    }
+}
+
+#[test]
+fn overflowing_and_impossible_sizes_are_refused_not_panicked_on() {
+    let (code, _, stderr) =
+        run(&["simulate", "--world", "home", "--seed", "18446744073709551615", "--sequences", "2"]);
+    assert_eq!(code, 1, "{stderr}");
+    assert!(stderr.contains("overflows"), "{stderr}");
+    let (code, _, stderr) = run(&["simulate", "--world", "home", "--tasks-per-robot", "1000000000"]);
+    assert_eq!(code, 1, "{stderr}");
+    assert!(stderr.contains("more than the 100000 tasks a sequence may have"), "{stderr}");
+    let (code, _, stderr) = run(&["world", "--kind", "restaurant", "--robots", "cook,,ghost"]);
+    assert_eq!(code, 1, "{stderr}");
+    assert!(stderr.contains("an empty robot name"), "{stderr}");
+}
+
+#[test]
+fn outputs_in_missing_folders_are_refused_before_any_work() {
+    let missing = std::env::temp_dir().join(format!("courtesy-missing-{}", std::process::id()));
+    let json = missing.join("x.json");
+    let clock = std::time::Instant::now();
+    let scratch = temp_dir("missing-json");
+    let (code, _, stderr) = run(&[
+        "bench",
+        "--world",
+        "home",
+        "--sequences",
+        "100",
+        "--out",
+        scratch.to_str().unwrap(),
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    std::fs::remove_dir_all(&scratch).ok();
+    assert_eq!(code, 1, "{stderr}");
+    assert!(stderr.contains("does not exist"), "{stderr}");
+    assert!(clock.elapsed().as_secs() < 30, "the run went ahead before the check");
+    let out = missing.join("d.safetensors");
+    let (code, _, stderr) = run(&[
+        "datagen",
+        "--world",
+        "home",
+        "--robot",
+        "living",
+        "--states",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1, "{stderr}");
+    assert!(stderr.contains("does not exist"), "{stderr}");
+    assert!(!missing.exists(), "datagen created the folder");
+}
+
+#[test]
+fn bench_planner_refuses_missing_instances_and_garbage_references() {
+    let suites = fixtures().join("suites");
+    let suite = suites.join("missing-instance");
+    let (code, stdout, stderr) = run(&["bench-planner", "--suite", suite.to_str().unwrap(), "--repeat", "1"]);
+    assert_eq!(code, 1, "{stdout}{stderr}");
+    assert!(stdout.contains("could not run: gripper/prob99"), "{stdout}");
+    let suite = suites.join("garbage-results");
+    let (code, _, stderr) = run(&["bench-planner", "--suite", suite.to_str().unwrap(), "--repeat", "1"]);
+    assert_eq!(code, 1, "{stderr}");
+    assert!(stderr.contains("is not a results table"), "{stderr}");
+    let suite = ipc("");
+    let (code, _, stderr) = run(&["bench-planner", "--suite", &suite, "--filter", "no-such-domain"]);
+    assert_eq!(code, 1, "{stderr}");
+    assert!(stderr.contains("matches --filter no-such-domain"), "{stderr}");
+}

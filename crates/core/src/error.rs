@@ -25,6 +25,16 @@ pub enum CoreError {
         /// Its tasks.
         known: String,
     },
+    /// A task named without the argument it takes.
+    #[error("`{task}` of `{robot}` needs its argument: one of {known}")]
+    TaskArgument {
+        /// The task given.
+        task: String,
+        /// The robot.
+        robot: String,
+        /// The tasks of that name, with their arguments.
+        known: String,
+    },
     /// A world kind that does not exist.
     #[error("unknown world `{0}`: expected `restaurant` or `home`")]
     UnknownWorld(String),
@@ -67,6 +77,16 @@ pub enum CoreError {
     /// A policy name that does not exist.
     #[error("unknown policy `{0}`: expected myopic, selfish or courteous")]
     UnknownPolicy(String),
+    /// A sequence longer than any run here would finish (its tasks are drawn up front).
+    #[error("{robots} robots x {per_robot} tasks each is more than the {most} tasks a sequence may have")]
+    SequenceTooLong {
+        /// Robots tasked.
+        robots: usize,
+        /// Tasks per robot asked for.
+        per_robot: usize,
+        /// The most tasks a sequence may have.
+        most: usize,
+    },
     /// Something this build of the core was compiled without.
     #[error("the {what} is not in this build: enable courtesy-core's `{feature}` feature")]
     NotBuilt {

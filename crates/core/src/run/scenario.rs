@@ -230,6 +230,12 @@ mod tests {
         assert!(s.check(&w).unwrap_err().to_string().contains("unknown robot `waiter`"));
         let s = Scenario::decode("w=restaurant&s=1&r=cook&t=server:clear-table:table1").unwrap();
         assert!(s.check(&w).unwrap_err().to_string().contains("`server` is not present"));
+        let s = Scenario::decode("w=restaurant&s=1&r=server&t=server:serve-food").unwrap();
+        let err = s.check(&w).unwrap_err().to_string();
+        assert!(
+            err.contains("`serve-food` of `server` needs its argument: one of serve-food table1"),
+            "{err}"
+        );
         let s = Scenario::decode("w=restaurant&s=1&r=cook&t=cook:fly").unwrap();
         assert!(s.check(&w).unwrap_err().to_string().contains("not among the responsibilities"));
         let s = Scenario::decode("w=restaurant&s=1&e=mvo:bowl1:sink;rmf:stove").unwrap();

@@ -62,12 +62,23 @@ pub struct SequenceResult {
     pub interludes: Vec<StepRecord>,
 }
 
+/// The most tasks a sequence may have: the paper's are 30 long; a million would take days to
+/// plan, and the tasks are drawn (and held) up front.
+pub const MAX_SEQUENCE_TASKS: usize = 100_000;
+
 /// Draws the sequence: `n` tasks per robot in random order, each from that robot's
 /// responsibilities. It depends only on the world, the robots and the seed, so every policy
-/// meets the same tasks.
+/// meets the same tasks. More than [`MAX_SEQUENCE_TASKS`] in all is an error.
 pub fn draw_sequence(world: &World, robots: &[String], n: usize, seed: u64) -> Result<Vec<Task>, CoreError> {
     if robots.is_empty() {
         return Err(CoreError::NoRobots);
+    }
+    if robots.len().checked_mul(n).is_none_or(|total| total > MAX_SEQUENCE_TASKS) {
+        return Err(CoreError::SequenceTooLong {
+            robots: robots.len(),
+            per_robot: n,
+            most: MAX_SEQUENCE_TASKS,
+        });
     }
     let r = &mut rng(seed, 7);
     let mut order: Vec<&String> = robots.iter().flat_map(|robot| std::iter::repeat_n(robot, n)).collect();

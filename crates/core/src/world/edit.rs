@@ -178,13 +178,34 @@ impl std::str::FromStr for Edit {
             }
         };
         match p[0] {
-            "mvf" => arity(4).and(Ok(Edit::MoveFixture { fixture: name(1)?, x: coord(2)?, y: coord(3)? })),
-            "addf" => arity(4).and(Ok(Edit::AddFixture { class: name(1)?, x: coord(2)?, y: coord(3)? })),
-            "rmf" => arity(2).and(Ok(Edit::RemoveFixture { fixture: name(1)? })),
-            "addo" => arity(3).and(Ok(Edit::AddObject { class: name(1)?, at: name(2)? })),
-            "rmo" => arity(2).and(Ok(Edit::RemoveObject { object: name(1)? })),
-            "mvo" => arity(3).and(Ok(Edit::MoveObject { object: name(1)?, to: name(2)? })),
-            "mvr" => arity(3).and(Ok(Edit::MoveRobot { robot: name(1)?, to: name(2)? })),
+            "mvf" => {
+                arity(4)?;
+                Ok(Edit::MoveFixture { fixture: name(1)?, x: coord(2)?, y: coord(3)? })
+            }
+            "addf" => {
+                arity(4)?;
+                Ok(Edit::AddFixture { class: name(1)?, x: coord(2)?, y: coord(3)? })
+            }
+            "rmf" => {
+                arity(2)?;
+                Ok(Edit::RemoveFixture { fixture: name(1)? })
+            }
+            "addo" => {
+                arity(3)?;
+                Ok(Edit::AddObject { class: name(1)?, at: name(2)? })
+            }
+            "rmo" => {
+                arity(2)?;
+                Ok(Edit::RemoveObject { object: name(1)? })
+            }
+            "mvo" => {
+                arity(3)?;
+                Ok(Edit::MoveObject { object: name(1)?, to: name(2)? })
+            }
+            "mvr" => {
+                arity(3)?;
+                Ok(Edit::MoveRobot { robot: name(1)?, to: name(2)? })
+            }
             "set" => {
                 arity(4)?;
                 let on = match p[3] {
@@ -501,6 +522,14 @@ mod tests {
 
     fn edit(text: &str) -> Edit {
         text.parse().unwrap()
+    }
+
+    #[test]
+    fn a_short_edit_says_how_many_fields_it_needs() {
+        let err = "mvf:counter:1.2".parse::<Edit>().unwrap_err().to_string();
+        assert!(err.contains("expected 4 `:`-separated fields"), "{err}");
+        let err = "mvo:pan1".parse::<Edit>().unwrap_err().to_string();
+        assert!(err.contains("expected 3 `:`-separated fields"), "{err}");
     }
 
     #[test]

@@ -245,7 +245,21 @@ impl World {
     /// The task `id` with `args` for `robot`, checked against its responsibilities.
     pub fn task(&self, robot: &str, id: &str, args: &[String]) -> Result<Task, CoreError> {
         let resp = self.responsibilities(robot)?;
-        let found = resp.tasks.iter().find(|(t, _)| t.id == id && (args.is_empty() || t.args == args));
+        let found = resp.tasks.iter().find(|(t, _)| t.id == id && t.args == args);
+        // A task that takes an argument (`serve-food table1`) named without it.
+        let takes: Vec<String> = resp
+            .tasks
+            .iter()
+            .filter(|(t, _)| t.id == id && args.is_empty())
+            .map(|(t, _)| t.to_string())
+            .collect();
+        if found.is_none() && !takes.is_empty() {
+            return Err(CoreError::TaskArgument {
+                task: id.to_string(),
+                robot: robot.to_string(),
+                known: takes.join(", "),
+            });
+        }
         match found {
             Some((t, _)) => Ok(t.clone()),
             None => Err(CoreError::UnknownTask {
