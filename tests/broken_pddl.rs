@@ -28,7 +28,8 @@ fn every_broken_file_fails_with_the_expected_error_and_location() {
     let mut failures = Vec::new();
     for path in files {
         let src = read(&path);
-        let header = |key: &str| src.text.lines().find_map(|l| l.strip_prefix(key)).map(str::trim);
+        let header =
+            |key: &str| src.text.split(['\n', '\r']).find_map(|l| l.strip_prefix(key)).map(str::trim);
         let expect =
             header("; expect:").unwrap_or_else(|| panic!("{} has no `; expect:` line", path.display()));
         let mut parts = expect.splitn(3, ' ');
@@ -65,4 +66,13 @@ fn every_broken_file_fails_with_the_expected_error_and_location() {
 fn the_corpus_base_files_parse() {
     let dir = root().join("fixtures/ok");
     courtesy_scenarios::load(&dir.join("domain.pddl"), &dir.join("problem.pddl"));
+}
+
+#[test]
+fn a_byte_order_mark_and_lone_carriage_returns_are_read_as_white_space() {
+    let dir = root().join("fixtures/encodings");
+    for name in ["bom-domain.pddl", "cr-domain.pddl"] {
+        let domain = parse_domain(&read(&dir.join(name))).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(domain.actions.len(), 1, "{name}");
+    }
 }

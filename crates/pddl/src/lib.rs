@@ -29,6 +29,7 @@ pub use ast::*;
 pub use domain::parse_domain;
 pub use error::{ErrorDetails, ErrorKind, PddlError, Result};
 pub use problem::parse_problem;
+pub use reader::MAX_ACTION_COST;
 pub use source::{Source, Span};
 
 /// Parses a ground formula (a goal, say) over `problem`'s objects, e.g. `(and (on a b) (clear a))`.

@@ -5,6 +5,10 @@ use crate::error::{ErrorKind, PddlError, Result};
 use crate::sexpr::SExpr;
 use crate::source::{Source, Span};
 
+/// The largest action cost (or cost function value) read: 2^40, so that plans of up to 2^23
+/// steps add up exactly with room to spare below the heuristics' infinity (`u64::MAX`).
+pub const MAX_ACTION_COST: u64 = 1 << 40;
+
 /// A name, where it is written, and its type with where that is written (if it has one).
 pub(crate) type TypedName = (String, Span, Option<(TypeList, Span)>);
 
@@ -115,11 +119,19 @@ impl<'s> Reader<'s> {
 
     /// A non-negative integer, as action costs must be.
     pub fn cost_number(&self, text: &str, span: Span) -> Result<u64> {
+        let too_large = || {
+            self.error(
+                span,
+                ErrorKind::Value,
+                format!("`{text}`: action costs must be at most {MAX_ACTION_COST}"),
+            )
+        };
         if let Ok(n) = text.parse::<u64>() {
-            return Ok(n);
+            return if n <= MAX_ACTION_COST { Ok(n) } else { Err(too_large()) };
         }
         match text.parse::<f64>() {
-            Ok(x) if x >= 0.0 && x.fract() == 0.0 && x < 1e18 => Ok(x as u64),
+            Ok(x) if x >= 0.0 && x.fract() == 0.0 && x > MAX_ACTION_COST as f64 => Err(too_large()),
+            Ok(x) if x >= 0.0 && x.fract() == 0.0 => Ok(x as u64),
             Ok(_) => Err(self.error(
                 span,
                 ErrorKind::Value,

@@ -43,7 +43,12 @@ impl SExpr {
 }
 
 fn is_delimiter(c: char) -> bool {
-    c.is_whitespace() || c == '(' || c == ')' || c == ';'
+    is_space(c) || c == '(' || c == ')' || c == ';'
+}
+
+/// White space, and a byte-order mark (which editors on some systems put first in a file).
+fn is_space(c: char) -> bool {
+    c.is_whitespace() || c == '\u{feff}'
 }
 
 /// Reads exactly one top-level list from `source`; anything after it is an error.
@@ -53,11 +58,12 @@ pub fn parse_one(source: &Source) -> Result<SExpr> {
     let mut done: Option<SExpr> = None;
     let mut chars = text.char_indices().peekable();
     while let Some(&(i, c)) = chars.peek() {
-        if c.is_whitespace() {
+        if is_space(c) {
             chars.next();
         } else if c == ';' {
+            // A comment ends with its line, whichever the line ending (old Macs used `\r`).
             while let Some(&(_, c)) = chars.peek() {
-                if c == '\n' {
+                if c == '\n' || c == '\r' {
                     break;
                 }
                 chars.next();

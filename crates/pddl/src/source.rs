@@ -30,8 +30,14 @@ impl Source {
     /// Wraps `text`, named `name` in errors.
     pub fn new(name: impl Into<String>, text: impl Into<String>) -> Source {
         let text = text.into();
+        // Lines end with `\n`, `\r\n` or a lone `\r`.
+        let bytes = text.as_bytes();
         let mut line_starts = vec![0];
-        line_starts.extend(text.match_indices('\n').map(|(i, _)| i + 1));
+        line_starts.extend((0..bytes.len()).filter_map(|i| match bytes[i] {
+            b'\n' => Some(i + 1),
+            b'\r' if bytes.get(i + 1) != Some(&b'\n') => Some(i + 1),
+            _ => None,
+        }));
         Source { name: name.into(), text, line_starts }
     }
 
@@ -70,5 +76,13 @@ mod tests {
         assert_eq!(s.line_text(2), "cd");
         assert_eq!(s.line_text(4), "xyz");
         assert_eq!(s.line_text(9), "");
+    }
+
+    #[test]
+    fn lines_may_end_with_a_lone_carriage_return() {
+        let s = Source::new("t", "ab\rcd\r\nxyz");
+        assert_eq!(s.line_col(3), (2, 1));
+        assert_eq!(s.line_col(7), (3, 1));
+        assert_eq!((s.line_text(1), s.line_text(2), s.line_text(3)), ("ab", "cd", "xyz"));
     }
 }

@@ -73,6 +73,16 @@ pub enum ValidationError {
         /// The term.
         term: String,
     },
+    /// The plan's total cost does not fit in a cost.
+    #[error("step {step} `{text}` (line {line}): the plan's total cost overflows")]
+    CostOverflow {
+        /// Step number.
+        step: usize,
+        /// The step as written.
+        text: String,
+        /// Line in the plan file.
+        line: usize,
+    },
     /// The plan ran but the goal does not hold at its end.
     #[error("after all {steps} step(s) the goal does not hold: {why}")]
     Goal {
@@ -92,7 +102,8 @@ impl ValidationError {
             | ValidationError::Arity { step, .. }
             | ValidationError::BadArgument { step, .. }
             | ValidationError::Precondition { step, .. }
-            | ValidationError::MissingCost { step, .. } => Some(*step),
+            | ValidationError::MissingCost { step, .. }
+            | ValidationError::CostOverflow { step, .. } => Some(*step),
         }
     }
 }
@@ -313,7 +324,7 @@ fn execute<'a>(
             total += 1;
         } else {
             for (c, env) in costs {
-                total += match c {
+                let cost = match c {
                     CostExpr::Const(k) => k,
                     CostExpr::Function(f, args, _) => {
                         let args: Vec<String> = args.iter().map(|t| resolve(t, &env)).collect();
@@ -325,6 +336,10 @@ fn execute<'a>(
                             }
                         }
                     }
+                };
+                total = match total.checked_add(cost) {
+                    Some(t) => t,
+                    None => return Err(ValidationError::CostOverflow { step: n, text, line }),
                 };
             }
         }
