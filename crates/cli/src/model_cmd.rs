@@ -74,8 +74,22 @@ fn read_fixture(path: &Path) -> Result<Fixture, Failure> {
         value: floats("value")?,
     };
     let [b, n, w] = f.shape;
-    if f.x.len() != b * n * w || f.adj.len() != b * n * n || f.mask.len() != b * n || f.value.len() != b {
+    if b == 0 || n == 0 {
+        // A fixture with nothing in it would pass having checked nothing.
+        return Err(input(format!(
+            "{}: shape {:?} holds no graph: a parity fixture needs at least one graph of one node",
+            path.display(),
+            f.shape
+        )));
+    }
+    let size = |dims: &[usize]| dims.iter().try_fold(1usize, |acc, &d| acc.checked_mul(d));
+    let sizes = [size(&[b, n, w]), size(&[b, n, n]), size(&[b, n]), Some(b)];
+    let lens = [f.x.len(), f.adj.len(), f.mask.len(), f.value.len()];
+    if sizes.iter().zip(lens).any(|(want, got)| *want != Some(got)) {
         return Err(input(format!("{}: tensor sizes do not match shape {:?}", path.display(), f.shape)));
+    }
+    if let Some(g) = f.mask.chunks(n).position(|m| m.iter().all(|&v| v == 0.0)) {
+        return Err(input(format!("{}: graph {g} has no real node (its mask is all 0)", path.display())));
     }
     Ok(f)
 }

@@ -472,6 +472,23 @@ fn model_checks_parity_and_refuses_foreign_or_corrupt_files() {
     ]);
     assert_eq!(code, 1);
     assert!(stderr.contains("parity failed"), "{stderr}");
+    for (fixture, says) in [
+        ("no-graphs", "holds no graph"),
+        ("no-nodes", "holds no graph"),
+        ("huge-shape", "tensor sizes do not match"),
+        ("empty-mask", "graph 0 has no real node"),
+    ] {
+        let parity = fixtures().join(format!("models/{fixture}.parity.json")).display().to_string();
+        let model = model_file("home", "living.onnx");
+        for extra in [&[][..], &["--throughput", "4"][..]] {
+            let args =
+                [&["model", "--world", "home", "--robot", "living", &model, "--parity", &parity][..], extra]
+                    .concat();
+            let (code, _, stderr) = run(&args);
+            assert_eq!(code, 1, "{fixture}: {stderr}");
+            assert!(stderr.contains(says) && !stderr.contains("panicked"), "{fixture}: {stderr}");
+        }
+    }
     let corrupt = fixtures().join("models/corrupt.onnx").display().to_string();
     let (code, _, stderr) = run(&["model", "--world", "home", "--robot", "living", &corrupt]);
     assert_eq!(code, 1);

@@ -63,3 +63,16 @@ fn a_model_for_another_robot_or_a_corrupt_file_is_refused_saying_why() {
         RobotModel::from_bytes(WorldKind::Restaurant, "cook", b"not onnx at all").err().unwrap().to_string();
     assert!(err.contains("the learned model of `cook`"), "{err}");
 }
+
+#[test]
+fn empty_batches_and_graphs_without_nodes_are_answered_not_panicked_on() {
+    let model =
+        RobotModel::from_bytes(WorldKind::Home, "living", shipped_model(WorldKind::Home, "living").unwrap())
+            .unwrap();
+    assert_eq!(model.run(0, 12, &[], &[], &[]).unwrap(), Vec::<f32>::new());
+    let err = model.run(1, 0, &[], &[], &[]).unwrap_err().to_string();
+    assert!(err.contains("a graph without nodes"), "{err}");
+    // Inputs that do not fit the shape are an error, not a panic.
+    let err = model.run(2, 3, &[0.0; 5], &[0.0; 18], &[1.0; 6]).unwrap_err().to_string();
+    assert!(err.contains("running it failed"), "{err}");
+}

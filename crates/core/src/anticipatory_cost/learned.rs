@@ -139,6 +139,15 @@ impl RobotModel {
             reason: format!("running it failed: {e}"),
         };
         let width = FeatureSchema::shipped().width();
+        if b == 0 {
+            return Ok(Vec::new());
+        }
+        if n == 0 {
+            return Err(CoreError::Model {
+                robot: self.robot.clone(),
+                reason: "a graph without nodes".into(),
+            });
+        }
         let x = Tensor::from_shape(&[b, n, width], x).map_err(bad)?;
         let adj = Tensor::from_shape(&[b, n, n], adj).map_err(bad)?;
         let mask = Tensor::from_shape(&[b, n], mask).map_err(bad)?;
