@@ -62,8 +62,26 @@ pub fn parse_problem(src: &Source, domain: &Domain) -> Result<Problem> {
             }
             ":init" => {
                 let scope = Scope { r, domain, objects: &objects, vars: Vec::new() };
+                let mut negated = Vec::new();
                 for fact in body {
-                    read_init_fact(&scope, fact, &mut problem)?;
+                    negated.extend(read_init_fact(&scope, fact, &mut problem)?);
+                }
+                // Under the closed world a negative fact says what is so anyway; one that
+                // contradicts a positive fact is a mistake, not a choice between them.
+                for not in &negated {
+                    let same = |a: &Atom| a.predicate == not.predicate && a.args == not.args;
+                    if let Some(pos) = problem.init.iter().find(|a| same(a)) {
+                        let (line, _) = r.src.line_col(pos.span.start);
+                        return Err(r.error(
+                            not.span,
+                            ErrorKind::Value,
+                            format!(
+                                "`(not {})` contradicts `{}` (line {line}): the initial state cannot hold both",
+                                r.src.slice(not.span),
+                                r.src.slice(pos.span)
+                            ),
+                        ));
+                    }
                 }
             }
             ":goal" => {
@@ -102,7 +120,8 @@ pub fn parse_problem(src: &Source, domain: &Domain) -> Result<Problem> {
     Ok(problem)
 }
 
-fn read_init_fact(scope: &Scope<'_>, fact: &SExpr, problem: &mut Problem) -> Result<()> {
+/// Reads one fact of `:init` into `problem`; a negative one is checked and returned.
+fn read_init_fact(scope: &Scope<'_>, fact: &SExpr, problem: &mut Problem) -> Result<Option<Atom>> {
     let r = scope.r;
     let items = r.list(fact, "an initial fact")?;
     match items.first().and_then(SExpr::as_atom) {
@@ -148,9 +167,9 @@ fn read_init_fact(scope: &Scope<'_>, fact: &SExpr, problem: &mut Problem) -> Res
             let [_, atom] = items else {
                 return Err(r.error(fact.span(), ErrorKind::Syntax, "`(not ATOM)`"));
             };
-            scope.atom(atom)?;
+            return Ok(Some(scope.atom(atom)?));
         }
         _ => problem.init.push(scope.atom(fact)?),
     }
-    Ok(())
+    Ok(None)
 }
