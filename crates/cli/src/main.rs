@@ -75,6 +75,10 @@ pub struct SearchArgs {
     /// Give up after this many expansions (at least 1).
     #[arg(long, default_value_t = 5_000_000, value_parser = clap::value_parser!(u64).range(1..))]
     pub max_expansions: u64,
+    /// Refuse to ground more than this many reachable action instances (operators): an action
+    /// with many parameters over many objects would otherwise fill the memory.
+    #[arg(long, default_value_t = courtesy_planner::DEFAULT_MAX_INSTANCES, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..))]
+    pub max_operators: usize,
     /// Give up after this many seconds.
     #[arg(long, default_value_t = 300.0, value_parser = parse_seconds)]
     pub time_limit: f64,

@@ -30,7 +30,8 @@ pub fn run(args: &PlanArgs) -> Result<(String, i32), Failure> {
     let options: SearchOptions = args.search.options();
     let loaded = load(&args.domain, &args.problem)?;
     let start = Instant::now();
-    let grounded = Grounded::new(loaded.domain, loaded.problem).map_err(|e| Failure::input(e.to_string()))?;
+    let grounded = Grounded::with_limit(loaded.domain, loaded.problem, args.search.max_operators)
+        .map_err(|e| Failure::input(e.to_string()))?;
     let ground_ms = start.elapsed().as_secs_f64() * 1e3;
     let result = grounded.search(grounded.init(), grounded.goal(), &options);
     let task = grounded.task();

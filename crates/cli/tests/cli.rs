@@ -636,3 +636,25 @@ fn bench_planner_refuses_missing_instances_and_garbage_references() {
     assert_eq!(code, 1, "{stderr}");
     assert!(stderr.contains("matches --filter no-such-domain"), "{stderr}");
 }
+
+#[test]
+fn grounding_stops_at_its_bound_naming_the_action() {
+    let f = fixtures();
+    let (d, p) = (f.join("huge/domain.pddl"), f.join("huge/problem.pddl"));
+    let (d, p) = (d.to_str().unwrap(), p.to_str().unwrap());
+    let (code, _, stderr) = run(&["plan", "--domain", d, "--problem", p, "--max-operators", "1000"]);
+    assert_eq!(code, 1, "{stderr}");
+    assert!(
+        stderr.contains("action `touch`: grounding stopped at 1000 reachable action instances")
+            && stderr.contains("allow 656100000000"),
+        "{stderr}"
+    );
+    // The default bound holds too, in seconds, not the minutes and gigabytes of grounding it all.
+    let clock = std::time::Instant::now();
+    let (code, _, stderr) = run(&["plan", "--domain", d, "--problem", p]);
+    assert_eq!(code, 1, "{stderr}");
+    assert!(stderr.contains("grounding stopped at 2000000"), "{stderr}");
+    assert!(clock.elapsed().as_secs() < 60, "took {:?}", clock.elapsed());
+    let (code, _, stderr) = run(&["plan", "--domain", d, "--problem", p, "--max-operators", "0"]);
+    assert_eq!(code, 1, "{stderr}");
+}

@@ -34,9 +34,20 @@ pub struct Grounded {
 }
 
 impl Grounded {
-    /// Grounds `problem` of `domain`.
+    /// Grounds `problem` of `domain`, with at most [`crate::DEFAULT_MAX_INSTANCES`] action
+    /// instances.
     pub fn new(domain: pddl::Domain, problem: pddl::Problem) -> Result<Grounded, GroundError> {
-        Self::with_fluents(domain, problem, &[])
+        Self::with_limit(domain, problem, ground::DEFAULT_MAX_INSTANCES)
+    }
+
+    /// Grounds `problem` of `domain`, refusing (with an error naming the action) to make more
+    /// than `max_instances` reachable action instances.
+    pub fn with_limit(
+        domain: pddl::Domain,
+        problem: pddl::Problem,
+        max_instances: usize,
+    ) -> Result<Grounded, GroundError> {
+        Self::build(domain, problem, &[], max_instances)
     }
 
     /// Grounds `problem`, keeping the predicates named in `fluent` as facts of the task even if
@@ -48,7 +59,16 @@ impl Grounded {
         problem: pddl::Problem,
         fluent: &[&str],
     ) -> Result<Grounded, GroundError> {
-        let g = ground::ground_task(&domain, &problem, fluent)?;
+        Self::build(domain, problem, fluent, ground::DEFAULT_MAX_INSTANCES)
+    }
+
+    fn build(
+        domain: pddl::Domain,
+        problem: pddl::Problem,
+        fluent: &[&str],
+        max_instances: usize,
+    ) -> Result<Grounded, GroundError> {
+        let g = ground::ground_task(&domain, &problem, fluent, max_instances)?;
         let relaxed = RelaxedTask::new(&g.task);
         let successors = SuccessorGenerator::new(&g.task);
         Ok(Grounded {

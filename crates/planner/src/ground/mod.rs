@@ -17,9 +17,24 @@ use lifted::*;
 use reach::forall;
 use rustc_hash::FxHashMap;
 
+/// The most reachable action instances grounding makes by default: far beyond the paper's
+/// worlds (a few thousand) and the IPC suite's largest (tens of thousands), and small enough to
+/// stay within a browser tab's memory.
+pub const DEFAULT_MAX_INSTANCES: usize = 2_000_000;
+
 /// Why grounding failed.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum GroundError {
+    /// More reachable action instances than the bound (see [`DEFAULT_MAX_INSTANCES`]).
+    #[error("action `{action}`: grounding stopped at {limit} reachable action instances (its parameters allow {bound}); raise the bound or give the action fewer or more tightly typed parameters")]
+    TooManyInstances {
+        /// The action schema whose instances went past the bound.
+        action: String,
+        /// The bound.
+        limit: usize,
+        /// How many instances its parameters' types allow (the product of their sizes).
+        bound: String,
+    },
     /// A formula whose DNF is too large (see [`formula::MAX_DNF`]).
     #[error("{what}: the condition has more than {limit} alternatives in disjunctive normal form ({found}); simplify it")]
     TooComplex {
@@ -214,13 +229,14 @@ pub(crate) fn ground_task(
     domain: &pddl::Domain,
     problem: &pddl::Problem,
     fluent: &[&str],
+    max_instances: usize,
 ) -> Result<Grounding, GroundError> {
     if let Some(f) = fluent.iter().find(|f| domain.predicate(f).is_none()) {
         return Err(GroundError::UnknownPredicate { name: f.to_string() });
     }
     let universe = Universe::new(domain, problem, fluent);
     let actions: Vec<LAction> = domain.actions.iter().map(|a| universe.action(a)).collect();
-    let reachable = reach::reach(&universe, &actions);
+    let reachable = reach::reach(&universe, &actions, max_instances)?;
     let fact_of: FxHashMap<AtomKey, FactId> =
         reachable.fluents.iter().enumerate().map(|(i, k)| (k.clone(), i as FactId)).collect();
     let facts_names: Vec<String> = reachable.fluents.iter().map(|k| universe.atom_name(k)).collect();

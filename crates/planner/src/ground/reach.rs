@@ -7,6 +7,7 @@
 //! over-approximation: nothing reachable is ever missed.
 
 use super::lifted::*;
+use super::GroundError;
 use rustc_hash::{FxHashMap, FxHashSet};
 
 /// Atoms of one kind (static or fluent), indexed for joins.
@@ -117,13 +118,14 @@ impl Join<'_> {
         }
     }
 
-    fn run(&self, i: usize, binding: &mut Vec<ObjId>, out: &mut dyn FnMut(&[ObjId])) {
+    /// Calls `out` for each instance the atoms allow; stops (and says false) once `out` does.
+    fn run(&self, i: usize, binding: &mut Vec<ObjId>, out: &mut dyn FnMut(&[ObjId]) -> bool) -> bool {
         if i == self.plan.atoms.len() {
             return self.free_params(0, binding, out);
         }
         let atom = &self.plan.atoms[i];
         let table = self.table(atom.pred);
-        let Some(list) = table.by_pred.get(&atom.pred) else { return };
+        let Some(list) = table.by_pred.get(&atom.pred) else { return true };
         let bound_arg = atom.args.iter().enumerate().find_map(|(p, &t)| match t {
             LTerm::Obj(o) => Some((p, o)),
             LTerm::Var(v) if binding[v as usize] != u32::MAX => Some((p, binding[v as usize])),
@@ -153,45 +155,38 @@ impl Join<'_> {
                     break;
                 }
             }
-            if ok {
-                self.run(i + 1, binding, out);
-            }
+            let go_on = !ok || self.run(i + 1, binding, out);
             for v in newly {
                 binding[v as usize] = u32::MAX;
             }
+            go_on
         };
         match bound_arg {
-            Some((p, o)) => {
-                if let Some(idxs) = table.by_arg.get(&(atom.pred, p as u32, o)) {
-                    for &k in idxs {
-                        try_key(&list[k as usize], binding);
-                    }
-                }
-            }
-            None => {
-                for key in list {
-                    try_key(key, binding);
-                }
-            }
+            Some((p, o)) => match table.by_arg.get(&(atom.pred, p as u32, o)) {
+                Some(idxs) => idxs.iter().all(|&k| try_key(&list[k as usize], binding)),
+                None => true,
+            },
+            None => list.iter().all(|key| try_key(key, binding)),
         }
     }
 
-    fn free_params(&self, p: usize, binding: &mut Vec<ObjId>, out: &mut dyn FnMut(&[ObjId])) {
+    fn free_params(&self, p: usize, binding: &mut Vec<ObjId>, out: &mut dyn FnMut(&[ObjId]) -> bool) -> bool {
         if p == self.params.len() {
             let ok = self.plan.eqs.iter().all(|&(a, b, eq)| (value(a, binding) == value(b, binding)) == eq);
-            if ok {
-                out(&binding[..self.params.len()]);
-            }
-            return;
+            return !ok || out(&binding[..self.params.len()]);
         }
         if binding[p] != u32::MAX {
             return self.free_params(p + 1, binding, out);
         }
         for &o in self.params[p].iter() {
             binding[p] = o;
-            self.free_params(p + 1, binding, out);
+            if !self.free_params(p + 1, binding, out) {
+                binding[p] = u32::MAX;
+                return false;
+            }
         }
         binding[p] = u32::MAX;
+        true
     }
 }
 
@@ -244,8 +239,9 @@ pub fn forall(
     binding[*v as usize] = u32::MAX;
 }
 
-/// Runs the fixpoint.
-pub fn reach(u: &Universe, actions: &[LAction]) -> Reachable {
+/// Runs the fixpoint, stopping with an error once more than `max_instances` action instances
+/// are reachable (checked as they are found, so the bound also bounds time and memory).
+pub fn reach(u: &Universe, actions: &[LAction], max_instances: usize) -> Result<Reachable, GroundError> {
     let mut statics = AtomTable::default();
     for k in &u.static_init {
         statics.insert(k.clone());
@@ -272,12 +268,21 @@ pub fn reach(u: &Universe, actions: &[LAction]) -> Reachable {
                 let join =
                     Join { plan: &plans[ai], statics: &statics, fluents: &fluents, u, params: &a.params };
                 let mut binding = vec![u32::MAX; a.num_vars];
-                join.run(0, &mut binding, &mut |params| {
+                let within = join.run(0, &mut binding, &mut |params| {
                     let k: Box<[ObjId]> = params.into();
                     if !seen.contains(&(ai, k.clone())) {
                         found.push(k);
                     }
+                    seen.len() + found.len() <= max_instances
                 });
+                if !within {
+                    let bound = a.params.iter().fold(1u128, |n, objs| n.saturating_mul(objs.len() as u128));
+                    return Err(GroundError::TooManyInstances {
+                        action: a.name.clone(),
+                        limit: max_instances,
+                        bound: bound.to_string(),
+                    });
+                }
             }
             let mut adds = Vec::new();
             let old = per_action[ai].len();
@@ -305,5 +310,5 @@ pub fn reach(u: &Universe, actions: &[LAction]) -> Reachable {
             break;
         }
     }
-    Reachable { fluents: order, instances }
+    Ok(Reachable { fluents: order, instances })
 }
