@@ -13,6 +13,7 @@ venv=${COURTESY_TRAIN_VENV:-.venv-train}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 # Seeds 7000-7011, one state each: 7001 and 7011 validate, 7000 and 7010 test, the rest train.
+mkdir -p "$tmp/data"
 "$cli" datagen --world home --robot kitchen --states 12 --states-per-world 1 --seed 7000 \
   --out "$tmp/data/home-kitchen.safetensors"
 "$venv/bin/python" models/train/train.py --world home --robots kitchen --data "$tmp/data" \
