@@ -15,6 +15,7 @@ pub struct Progress<'a> {
 }
 
 impl<'a> Progress<'a> {
+    /// Progress of `total` sequences of `name`, `already` of them done by an earlier run.
     pub fn new(name: &'a str, total: usize, already: usize) -> Progress<'a> {
         let p = Progress {
             name,
@@ -30,6 +31,7 @@ impl<'a> Progress<'a> {
         p
     }
 
+    /// One more sequence done (from any thread).
     pub fn tick(&self) {
         let fresh = self.done.fetch_add(1, Ordering::SeqCst) + 1;
         let done = self.already + fresh;
@@ -50,6 +52,7 @@ impl<'a> Progress<'a> {
         }
     }
 
+    /// Ends the rewritten line on a terminal.
     pub fn finish(&self) {
         if self.terminal && self.done.load(Ordering::SeqCst) > 0 {
             eprintln!();
@@ -57,6 +60,7 @@ impl<'a> Progress<'a> {
     }
 }
 
+/// `s` seconds as `1h02m` or `3m04s`.
 pub fn duration(s: f64) -> String {
     let s = s.round() as u64;
     if s >= 3600 {

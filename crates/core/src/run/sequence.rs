@@ -198,11 +198,7 @@ impl Frame<'_> {
         let planner_ms = clock.elapsed().as_secs_f64() * 1e3;
         let label = task.to_string();
         let step = match &decision {
-            Some(d) => {
-                let mut r = record(self.grounded, number, &task.robot, label, d, planner_ms);
-                r.candidates = d.candidates.clone();
-                r
-            }
+            Some(d) => record(self.grounded, number, &task.robot, label, d, planner_ms),
             None => StepRecord {
                 step: number,
                 robot: task.robot.clone(),
@@ -238,6 +234,6 @@ fn record(
         failed: false,
         plan,
         planner_ms,
-        candidates: Vec::new(),
+        candidates: d.candidates.clone(),
     }
 }
