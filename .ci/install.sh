@@ -28,6 +28,12 @@ if [ "$have" != "$want" ]; then
   cargo install wasm-bindgen-cli --version "$want" --force --quiet
 fi
 
+# cargo-fuzz, for the fuzzing smoke run (scripts/fuzz.sh); it builds with the stable toolchain.
+if ! command -v cargo-fuzz >/dev/null; then
+  echo "install: cargo-fuzz"
+  cargo install cargo-fuzz --locked --version 0.13.2 --quiet
+fi
+
 # The trainer's Python environment (models/train/requirements.txt: torch brings ~3 GB; about
 # 90 s from PyPI), for the training smoke run. COURTESY_TRAIN_VENV points at an existing one.
 venv=${COURTESY_TRAIN_VENV:-.venv-train}

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Runs every test: native (`cargo test`), in headless Chromium (`wasm-pack test`), the trainer's
-# smoke run, and the web app end to end in a real Chromium page (`cargo xtask e2e`).
+# smoke run, the web app end to end in a real Chromium page (`cargo xtask e2e`), and a minute of
+# fuzzing per target (`scripts/fuzz.sh`).
 # On a fresh machine it first installs what is missing (see .ci/install.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -23,3 +24,6 @@ bash models/train/smoke.sh target/debug/courtesy
 # again with other features).
 echo "== the web app end to end in Chromium (cargo xtask e2e)"
 cargo xtask e2e --cli target/debug/courtesy
+
+echo "== fuzzing, 60 s per target (scripts/fuzz.sh)"
+bash scripts/fuzz.sh 60

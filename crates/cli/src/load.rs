@@ -70,8 +70,27 @@ impl Failure {
 
 /// Reads a file, naming it in the error.
 pub fn read(path: &Path) -> Result<Source, Failure> {
-    let text =
-        std::fs::read(path).map_err(|e| Failure::input(format!("cannot read `{}`: {e}", path.display())))?;
+    let cannot = |e: std::io::Error| Failure::input(format!("cannot read `{}`: {e}", path.display()));
+    let meta = std::fs::metadata(path).map_err(cannot)?;
+    // A pipe (`--plan /dev/stdin`) is read like a file; a device such as `/dev/zero` never ends.
+    #[cfg(unix)]
+    let readable = meta.is_file() || std::os::unix::fs::FileTypeExt::is_fifo(&meta.file_type());
+    #[cfg(not(unix))]
+    let readable = meta.is_file();
+    if !readable {
+        return Err(Failure::input(format!("`{}` is not a file", path.display())));
+    }
+    let mut text = Vec::new();
+    let file = std::fs::File::open(path).map_err(cannot)?;
+    std::io::Read::read_to_end(&mut std::io::Read::take(file, MAX_INPUT_BYTES + 1), &mut text)
+        .map_err(cannot)?;
+    if text.len() as u64 > MAX_INPUT_BYTES {
+        return Err(Failure::input(format!(
+            "`{}` is larger than {} MiB, more than any task or plan this planner can ground or check",
+            path.display(),
+            MAX_INPUT_BYTES >> 20
+        )));
+    }
     let text = String::from_utf8(text).map_err(|e| {
         Failure::input(format!(
             "`{}` is not UTF-8 text (byte {})",
@@ -81,6 +100,9 @@ pub fn read(path: &Path) -> Result<Source, Failure> {
     })?;
     Ok(Source::new(path.display().to_string(), text))
 }
+
+/// The largest input file read: a PDDL file this big would ground past any bound anyway.
+pub const MAX_INPUT_BYTES: u64 = 256 << 20;
 
 /// A parsed domain and problem, and how long parsing took.
 pub struct Loaded {

@@ -20,14 +20,17 @@ mod validate_cmd;
 mod world_cmd;
 
 use clap::{Parser, Subcommand};
+
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 use courtesy_planner::{Algorithm, HeuristicKind, SearchOptions};
 use std::io::Write as _;
 use std::process::ExitCode;
 use std::time::Duration;
 
 const EXIT_CODES: &str = "Exit codes: 0 solved (plan) or valid (validate); 1 input error (unreadable \
-file, PDDL error with file:line:column, bad option); 2 the task is unsolvable; 3 a node or time limit \
-was reached; 4 the plan is invalid.";
+file, PDDL error with file:line:column, bad option); 2 the task is unsolvable; 3 a limit was reached \
+(expansions, states, memory, time; for validate, its bound on quantifier work); 4 the plan is invalid.";
 
 /// Courteous anticipatory task planning: the planner core on the command line.
 #[derive(Parser, Debug)]
@@ -79,15 +82,19 @@ pub struct SearchArgs {
     /// with many parameters over many objects would otherwise fill the memory.
     #[arg(long, default_value_t = courtesy_planner::DEFAULT_MAX_INSTANCES, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..))]
     pub max_operators: usize,
-    /// Give up after this many seconds.
+    /// Give up once the search's states take this many MiB (a task of many facts has large
+    /// states).
+    #[arg(long, default_value_t = courtesy_planner::search::DEFAULT_MAX_MEMORY >> 20, value_parser = clap::value_parser!(u64).range(1..=1 << 24))]
+    pub max_memory_mb: u64,
+    /// Give up after this many seconds (for `plan`: reading, grounding and search together).
     #[arg(long, default_value_t = 300.0, value_parser = parse_seconds)]
     pub time_limit: f64,
 }
 
 fn parse_seconds(s: &str) -> Result<f64, String> {
     match s.parse::<f64>() {
-        Ok(x) if x > 0.0 && x.is_finite() && x < 1e9 => Ok(x),
-        _ => Err(format!("`{s}` is not a positive number of seconds")),
+        Ok(x) if x > 0.0 && x < 1e9 => Ok(x),
+        _ => Err(format!("`{s}` is not a number of seconds above 0 and below 1e9")),
     }
 }
 
@@ -99,8 +106,14 @@ impl SearchArgs {
             heuristic: self.heuristic,
             max_expansions: self.max_expansions,
             time_limit: Some(Duration::from_secs_f64(self.time_limit)),
+            max_memory: self.max_memory_mb << 20,
             ..SearchOptions::default()
         }
+    }
+
+    /// Grounding's bounds, giving up at `deadline`.
+    pub fn ground_limits(&self, deadline: std::time::Instant) -> courtesy_planner::GroundLimits {
+        courtesy_planner::GroundLimits::instances(self.max_operators).until(Some(deadline))
     }
 }
 

@@ -30,11 +30,12 @@ pub struct ModelArgs {
     /// `models/<world>/<robot>.parity.json` for the built-in model).
     #[arg(long)]
     pub parity: Option<PathBuf>,
-    /// Also time calls on a batch of this many copies of the fixture's first graph.
-    #[arg(long)]
+    /// Also time calls on a batch of this many copies of the fixture's first graph (1 to 4096:
+    /// a courteous step scores a few hundred candidates at most).
+    #[arg(long, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=4096))]
     pub throughput: Option<usize>,
-    /// Seconds of timed calls for `--throughput`.
-    #[arg(long, default_value_t = 2.0)]
+    /// Seconds of timed calls for `--throughput` (at most an hour).
+    #[arg(long, default_value_t = 2.0, value_parser = seconds)]
     pub seconds: f64,
 }
 
@@ -141,9 +142,6 @@ pub fn run(args: &ModelArgs) -> Result<(String, i32), Failure> {
         )));
     }
     if let Some(batch) = args.throughput {
-        if batch == 0 || !args.seconds.is_finite() || args.seconds <= 0.0 {
-            return Err(input("--throughput and --seconds must be positive"));
-        }
         let _ = writeln!(out, "{}", throughput(&model, &fixture, batch, args.seconds)?);
     }
     Ok((out, 0))
@@ -173,4 +171,11 @@ fn throughput(model: &RobotModel, f: &Fixture, batch: usize, seconds: f64) -> Re
         per_call * 1e3,
         batch as f64 / per_call
     ))
+}
+
+fn seconds(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(x) if x > 0.0 && x <= 3600.0 => Ok(x),
+        _ => Err(format!("`{s}` is not a number of seconds above 0 and at most 3600")),
+    }
 }

@@ -1,10 +1,10 @@
 //! `courtesy plan`: solve one PDDL task and print the plan.
 
 use crate::load::{exit, load, Failure};
-use courtesy_planner::{plan::write_plan, Grounded, Outcome, SearchOptions};
+use courtesy_planner::{plan::write_plan, GroundError, Grounded, Limit, Outcome, SearchOptions};
 use serde_json::json;
 use std::path::PathBuf;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 /// Arguments of `plan`.
 #[derive(clap::Args, Debug)]
@@ -27,12 +27,23 @@ pub struct PlanArgs {
 
 /// Runs `plan`; returns what to print and the exit code.
 pub fn run(args: &PlanArgs) -> Result<(String, i32), Failure> {
-    let options: SearchOptions = args.search.options();
+    // The time limit covers reading, grounding and search together.
+    let deadline = Instant::now() + Duration::from_secs_f64(args.search.time_limit);
     let loaded = load(&args.domain, &args.problem)?;
     let start = Instant::now();
-    let grounded = Grounded::with_limit(loaded.domain, loaded.problem, args.search.max_operators)
-        .map_err(|e| Failure::input(e.to_string()))?;
+    let grounded = Grounded::with_limits(loaded.domain, loaded.problem, args.search.ground_limits(deadline));
     let ground_ms = start.elapsed().as_secs_f64() * 1e3;
+    let grounded = match grounded {
+        Ok(g) => g,
+        Err(GroundError::TimeLimit { stage }) => {
+            return Ok(out_of_time_grounding(args.json, loaded.parse_ms, ground_ms, stage))
+        }
+        Err(e) => return Err(Failure::input(e.to_string())),
+    };
+    let options = SearchOptions {
+        time_limit: Some(deadline.saturating_duration_since(Instant::now())),
+        ..args.search.options()
+    };
     let result = grounded.search(grounded.init(), grounded.goal(), &options);
     let task = grounded.task();
     let s = result.stats;
@@ -86,4 +97,17 @@ pub fn run(args: &PlanArgs) -> Result<(String, i32), Failure> {
         s.generated
     );
     Ok((human + &summary, code))
+}
+
+/// What `plan` prints when the time limit passes before grounding finishes.
+fn out_of_time_grounding(json: bool, parse_ms: f64, ground_ms: f64, stage: &str) -> (String, i32) {
+    let message = format!("{} reached while grounding ({stage})", Limit::Time);
+    if json {
+        let report = json!({
+            "parse_ms": parse_ms, "ground_ms": ground_ms, "solved": false,
+            "outcome": "limit-reached", "limit": Limit::Time, "error": {"message": message},
+        });
+        return (serde_json::to_string_pretty(&report).expect("json") + "\n", exit::LIMIT);
+    }
+    (format!("; no plan: {message}\n; parse {parse_ms:.1} ms, ground {ground_ms:.1} ms\n"), exit::LIMIT)
 }

@@ -1,7 +1,8 @@
 //! `courtesy validate`: check a plan file against a domain and problem.
 
 use crate::load::{exit, load, read, Failure};
-use courtesy_planner::{plan::parse_plan, validate::validate};
+use courtesy_planner::plan::parse_plan;
+use courtesy_planner::validate::{validate, ValidationError};
 use serde_json::json;
 use std::path::PathBuf;
 
@@ -37,6 +38,12 @@ pub fn run(args: &ValidateArgs) -> Result<(String, i32), Failure> {
             json!({"valid": true, "cost": cost, "steps": steps.len()}),
             format!("valid: {} step(s), cost {cost}\n", steps.len()),
             exit::OK,
+        ),
+        // Giving up is not a verdict: a limit stopped the check, as a limit stops a search.
+        Err(e @ ValidationError::TooMuchWork { .. }) => (
+            json!({"valid": null, "error": {"message": e.to_string(), "step": e.step()}}),
+            format!("not checked: {e}\n"),
+            exit::LIMIT,
         ),
         Err(e) => {
             let step = e.step();

@@ -1,5 +1,6 @@
 //! The `courtesy` binary end to end: outputs, JSON fields and exit codes on real files.
 
+use serde_json::json;
 use std::path::PathBuf;
 use std::process::Command;
 
@@ -109,9 +110,18 @@ fn a_bad_option_value_is_refused() {
     let (code, _, stderr) = run(&["plan", "--domain", &d, "--problem", &p, "--heuristic", "magic"]);
     assert_ne!(code, 0);
     assert!(stderr.contains("unknown heuristic `magic`"), "{stderr}");
-    let (code, _, stderr) = run(&["plan", "--domain", &d, "--problem", &p, "--time-limit", "0"]);
-    assert_ne!(code, 0);
-    assert!(stderr.contains("positive number of seconds"), "{stderr}");
+    for bad in ["0", "-1", "nan", "inf", "1e9"] {
+        let (code, _, stderr) =
+            run(&["plan", "--domain", &d, "--problem", &p, &format!("--time-limit={bad}")]);
+        assert_eq!(code, 1, "{bad}: {stderr}");
+        assert!(stderr.contains("is not a number of seconds above 0 and below 1e9"), "{stderr}");
+    }
+    let parity = fixtures().join("../../models/restaurant/cook.parity.json").display().to_string();
+    for (option, bad) in [("--throughput", "100000"), ("--throughput", "0"), ("--seconds", "inf")] {
+        let args = ["model", "--world", "restaurant", "--robot", "cook", "--parity", &parity, option, bad];
+        let (code, _, stderr) = run(&args);
+        assert_eq!(code, 1, "{option} {bad}: {stderr}");
+    }
 }
 
 #[test]
@@ -284,7 +294,7 @@ fn bench_writes_the_documented_json_csv_and_plot_and_resumes() {
     assert_eq!(v["world"], "restaurant");
     assert_eq!(v["seed"], 5);
     let config = &v["configs"][0];
-    assert_eq!(config["robots"], serde_json::json!(["cook", "cleaner"]));
+    assert_eq!(config["robots"], json!(["cook", "cleaner"]));
     assert_eq!(config["sequences"], 2);
     for policy in ["myopic", "selfish", "courteous"] {
         let p = &config["policies"][policy];
@@ -657,4 +667,74 @@ fn grounding_stops_at_its_bound_naming_the_action() {
     assert!(clock.elapsed().as_secs() < 60, "took {:?}", clock.elapsed());
     let (code, _, stderr) = run(&["plan", "--domain", d, "--problem", p, "--max-operators", "0"]);
     assert_eq!(code, 1, "{stderr}");
+}
+
+fn bounds(dir: &str) -> (String, String) {
+    let f = fixtures().join("bounds").join(dir);
+    (f.join("domain.pddl").display().to_string(), f.join("problem.pddl").display().to_string())
+}
+
+#[test]
+fn the_time_limit_covers_grounding_and_search() {
+    // 810,000 operators take about two seconds to ground: the limit stops grounding itself.
+    let (d, p) = bounds("wide");
+    let (code, stdout, stderr) = run(&["plan", "--domain", &d, "--problem", &p, "--time-limit", "0.2"]);
+    assert_eq!(code, 3, "{stdout}{stderr}");
+    assert!(stdout.starts_with("; no plan: time limit reached while grounding ("), "{stdout}");
+    let (code, stdout, _) = run(&["plan", "--domain", &d, "--problem", &p, "--time-limit", "0.2", "--json"]);
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!((code, &v["outcome"], &v["limit"]), (3, &json!("limit-reached"), &json!("time")), "{stdout}");
+    // Grounded in a tenth of a second, but each expansion evaluates 65,536 successors over as
+    // many operators: the clock is read between evaluations, not only between expansions.
+    let (d, p) = bounds("many-facts");
+    let (code, stdout, _) = run(&["plan", "--domain", &d, "--problem", &p, "--time-limit", "1"]);
+    assert_eq!(code, 3, "{stdout}");
+    assert!(stdout.contains("; no plan: time limit reached after 1 expansions"), "{stdout}");
+}
+
+#[test]
+fn the_search_stops_at_its_memory_limit() {
+    let (d, p) = bounds("many-facts");
+    let (code, stdout, _) = run(&["plan", "--domain", &d, "--problem", &p, "--max-memory-mb", "1"]);
+    assert_eq!(code, 3, "{stdout}");
+    assert!(stdout.contains("; no plan: memory limit reached after"), "{stdout}");
+    let (code, _, stderr) = run(&["plan", "--domain", &d, "--problem", &p, "--max-memory-mb", "0"]);
+    assert_eq!(code, 1, "{stderr}");
+}
+
+#[test]
+fn grounding_gives_up_on_work_that_makes_nothing() {
+    let (d, p) = bounds("rejecting");
+    let (code, _, stderr) = run(&["plan", "--domain", &d, "--problem", &p]);
+    assert_eq!(code, 1, "{stderr}");
+    assert!(stderr.contains("action `touch`: grounding stopped after 128000000 steps"), "{stderr}");
+    let (d, p) = bounds("quantified");
+    let (code, _, stderr) = run(&["plan", "--domain", &d, "--problem", &p]);
+    assert_eq!(code, 1, "{stderr}");
+    assert!(stderr.contains("action `finish`: more than 100000 literals"), "{stderr}");
+}
+
+#[test]
+fn devices_are_not_read_as_files() {
+    let (_, p) = kitchen();
+    let (code, _, stderr) = run(&["plan", "--domain", "/dev/zero", "--problem", &p]);
+    assert_eq!(code, 1, "{stderr}");
+    assert!(stderr.contains("`/dev/zero` is not a file"), "{stderr}");
+}
+
+#[test]
+fn the_validator_gives_up_on_quantifiers_it_cannot_finish() {
+    // After 900 steps every `linked` atom holds, and `finish`'s precondition quantifies over
+    // 30^6 assignments, all true: the validator stops at its bound, a limit (3), not a verdict.
+    let (d, p) = bounds("quantified");
+    let plan = fixtures().join("bounds/quantified/all-linked.plan").display().to_string();
+    let (code, stdout, _) = run(&["validate", "--domain", &d, "--problem", &p, "--plan", &plan]);
+    assert_eq!(code, 3, "{stdout}");
+    assert_eq!(
+        stdout,
+        "not checked: step 901: checking it took more than 10000000 steps (assignments of quantified variables and atoms built); the validator gave up\n"
+    );
+    let (code, stdout, _) = run(&["validate", "--domain", &d, "--problem", &p, "--plan", &plan, "--json"]);
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!((code, &v["valid"], &v["error"]["step"]), (3, &json!(null), &json!(901)), "{stdout}");
 }

@@ -173,6 +173,18 @@ pub struct Domain {
     pub functions: Vec<FunctionDecl>,
     /// Action schemas.
     pub actions: Vec<Action>,
+    /// Where each predicate and action is, by name, so that reading a domain of many
+    /// declarations takes linear time, not quadratic.
+    pub(crate) index: NameIndex,
+}
+
+/// Positions in [`Domain::predicates`] and [`Domain::actions`] by name, kept by the parser.
+/// Lookups check the position they find and trust a miss only while the index covers the
+/// whole list, so a list changed since costs a scan, never a wrong answer.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub(crate) struct NameIndex {
+    pub predicates: std::collections::HashMap<String, usize>,
+    pub actions: std::collections::HashMap<String, usize>,
 }
 
 /// `(:metric minimize (total-cost))` or none.
@@ -217,12 +229,22 @@ pub struct Problem {
 impl Domain {
     /// The predicate declaration called `name`.
     pub fn predicate(&self, name: &str) -> Option<&PredicateDecl> {
-        self.predicates.iter().find(|p| p.name == name)
+        let indexed = self.index.predicates.get(name).and_then(|&i| self.predicates.get(i));
+        match indexed {
+            Some(p) if p.name == name => Some(p),
+            None if self.index.predicates.len() == self.predicates.len() => None,
+            _ => self.predicates.iter().find(|p| p.name == name),
+        }
     }
 
     /// The action called `name`.
     pub fn action(&self, name: &str) -> Option<&Action> {
-        self.actions.iter().find(|a| a.name == name)
+        let indexed = self.index.actions.get(name).and_then(|&i| self.actions.get(i));
+        match indexed {
+            Some(a) if a.name == name => Some(a),
+            None if self.index.actions.len() == self.actions.len() => None,
+            _ => self.actions.iter().find(|a| a.name == name),
+        }
     }
 
     /// Whether `sub` is `sup` or below it in the type hierarchy.

@@ -66,6 +66,7 @@ pub fn parse_domain(src: &Source) -> Result<Domain> {
         predicates: Vec::new(),
         functions: Vec::new(),
         actions: Vec::new(),
+        index: Default::default(),
     };
     let mut objects: HashMap<String, TypeList> = HashMap::new();
     let mut action_exprs = Vec::new();
@@ -91,6 +92,7 @@ pub fn parse_domain(src: &Source) -> Result<Domain> {
                             format!("predicate `{}` is declared twice", decl.name),
                         ));
                     }
+                    domain.index.predicates.insert(decl.name.clone(), domain.predicates.len());
                     domain.predicates.push(PredicateDecl { name: decl.name, params: decl.params });
                 }
             }
@@ -119,15 +121,17 @@ pub fn parse_domain(src: &Source) -> Result<Domain> {
             }
         }
     }
+    let mut action_names = std::collections::HashSet::new();
     for a in action_exprs {
         let action = read_action(&r, &domain, &objects, a)?;
-        if domain.action(&action.name).is_some() {
+        if !action_names.insert(action.name.clone()) {
             return Err(r.error(
                 a.span(),
                 ErrorKind::Duplicate,
                 format!("action `{}` is declared twice", action.name),
             ));
         }
+        domain.index.actions.insert(action.name.clone(), domain.actions.len());
         domain.actions.push(action);
     }
     Ok(domain)
@@ -179,6 +183,7 @@ pub(crate) fn read_objects(
 ) -> Result<Vec<TypedObject>> {
     let r = scope.r;
     let mut out: Vec<TypedObject> = Vec::new();
+    let mut named = std::collections::HashSet::new();
     for (name, span, ty) in r.typed_list(body, |e| r.symbol(e, &format!("a {what} name")))? {
         let types = match ty {
             Some((types, tspan)) => {
@@ -187,7 +192,7 @@ pub(crate) fn read_objects(
             }
             None => vec!["object".to_string()],
         };
-        if out.iter().any(|o| o.name == name) {
+        if !named.insert(name.clone()) {
             return Err(r.error(span, ErrorKind::Duplicate, format!("{what} `{name}` is declared twice")));
         }
         if let Some(prev) = known.get(&name) {

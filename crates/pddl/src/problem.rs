@@ -62,9 +62,9 @@ pub fn parse_problem(src: &Source, domain: &Domain) -> Result<Problem> {
             }
             ":init" => {
                 let scope = Scope { r, domain, objects: &objects, vars: Vec::new() };
-                let mut negated = Vec::new();
+                let (mut negated, mut given) = (Vec::new(), ValuesGiven::new());
                 for fact in body {
-                    negated.extend(read_init_fact(&scope, fact, &mut problem)?);
+                    negated.extend(read_init_fact(&scope, fact, &mut problem, &mut given)?);
                 }
                 // Under the closed world a negative fact says what is so anyway; one that
                 // contradicts a positive fact is a mistake, not a choice between them.
@@ -121,7 +121,15 @@ pub fn parse_problem(src: &Source, domain: &Domain) -> Result<Problem> {
 }
 
 /// Reads one fact of `:init` into `problem`; a negative one is checked and returned.
-fn read_init_fact(scope: &Scope<'_>, fact: &SExpr, problem: &mut Problem) -> Result<Option<Atom>> {
+/// Where each function value of the init was given, to refuse a second one.
+type ValuesGiven = HashMap<(String, Vec<String>), crate::source::Span>;
+
+fn read_init_fact(
+    scope: &Scope<'_>,
+    fact: &SExpr,
+    problem: &mut Problem,
+    given: &mut ValuesGiven,
+) -> Result<Option<Atom>> {
     let r = scope.r;
     let items = r.list(fact, "an initial fact")?;
     match items.first().and_then(SExpr::as_atom) {
@@ -160,6 +168,14 @@ fn read_init_fact(scope: &Scope<'_>, fact: &SExpr, problem: &mut Problem) -> Res
             let text =
                 v.as_atom().ok_or_else(|| r.error(v.span(), ErrorKind::Syntax, "expected a number"))?;
             let value = r.cost_number(text, v.span())?;
+            if let Some(first) = given.insert((fname.to_string(), args.clone()), fact.span()) {
+                let (line, _) = r.src.line_col(first.start);
+                return Err(r.error(
+                    fact.span(),
+                    ErrorKind::Duplicate,
+                    format!("`({fname} {})` already has a value (line {line})", args.join(" ")),
+                ));
+            }
             problem.function_values.push(FunctionValue { function: fname.to_string(), args, value });
         }
         // Closed world: a negative initial fact says what is already so.

@@ -1,6 +1,6 @@
 //! [`Grounded`]: a task grounded once, then searched from many initial states toward many goals.
 
-use crate::ground::{self, lifted::AtomKey, GroundError};
+use crate::ground::{self, lifted::AtomKey, GroundError, GroundLimits};
 use crate::heuristic::RelaxedTask;
 use crate::search::{self, SearchOptions, SearchResult, SuccessorGenerator};
 use crate::state::State;
@@ -34,20 +34,20 @@ pub struct Grounded {
 }
 
 impl Grounded {
-    /// Grounds `problem` of `domain`, with at most [`crate::DEFAULT_MAX_INSTANCES`] action
-    /// instances.
+    /// Grounds `problem` of `domain` within the default [`GroundLimits`] (at most
+    /// [`crate::DEFAULT_MAX_INSTANCES`] action instances, no deadline).
     pub fn new(domain: pddl::Domain, problem: pddl::Problem) -> Result<Grounded, GroundError> {
-        Self::with_limit(domain, problem, ground::DEFAULT_MAX_INSTANCES)
+        Self::with_limits(domain, problem, GroundLimits::default())
     }
 
-    /// Grounds `problem` of `domain`, refusing (with an error naming the action) to make more
-    /// than `max_instances` reachable action instances.
-    pub fn with_limit(
+    /// Grounds `problem` of `domain` within `limits`, refusing with an error that names the
+    /// action concerned once it would make more instances or spend more work or time.
+    pub fn with_limits(
         domain: pddl::Domain,
         problem: pddl::Problem,
-        max_instances: usize,
+        limits: GroundLimits,
     ) -> Result<Grounded, GroundError> {
-        Self::build(domain, problem, &[], max_instances)
+        Self::build(domain, problem, &[], limits)
     }
 
     /// Grounds `problem`, keeping the predicates named in `fluent` as facts of the task even if
@@ -59,16 +59,16 @@ impl Grounded {
         problem: pddl::Problem,
         fluent: &[&str],
     ) -> Result<Grounded, GroundError> {
-        Self::build(domain, problem, fluent, ground::DEFAULT_MAX_INSTANCES)
+        Self::build(domain, problem, fluent, GroundLimits::default())
     }
 
     fn build(
         domain: pddl::Domain,
         problem: pddl::Problem,
         fluent: &[&str],
-        max_instances: usize,
+        limits: GroundLimits,
     ) -> Result<Grounded, GroundError> {
-        let g = ground::ground_task(&domain, &problem, fluent, max_instances)?;
+        let g = ground::ground_task(&domain, &problem, fluent, limits)?;
         let relaxed = RelaxedTask::new(&g.task);
         let successors = SuccessorGenerator::new(&g.task);
         Ok(Grounded {

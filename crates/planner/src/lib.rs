@@ -36,7 +36,7 @@ mod state;
 mod task;
 pub mod validate;
 
-pub use ground::{GroundError, DEFAULT_MAX_INSTANCES};
+pub use ground::{GroundError, GroundLimits, DEFAULT_MAX_INSTANCES};
 pub use grounded::{GoalError, Grounded};
 pub use heuristic::HeuristicKind;
 pub use search::{Algorithm, Limit, Outcome, Plan, SearchOptions, SearchResult, SearchStats};

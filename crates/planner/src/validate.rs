@@ -4,7 +4,13 @@
 
 use crate::plan::PlanStep;
 use courtesy_pddl::{Atom, Condition, CostExpr, Domain, Effect, Metric, Problem, Term};
+use std::cell::Cell;
 use std::collections::{HashMap, HashSet};
+
+/// Work the validator spends on one step (or the goal) before it gives up: a unit is one
+/// assignment of quantified variables or one argument of an atom it builds. Enough for nested
+/// quantifiers over hundreds of objects; a plan of any length, since each step starts afresh.
+pub const MAX_WORK: u64 = 10_000_000;
 
 /// Why a plan is not valid. Steps are numbered from 1.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -83,6 +89,15 @@ pub enum ValidationError {
         /// Line in the plan file.
         line: usize,
     },
+    /// Checking a step (or the goal, `step` 0) took more than [`MAX_WORK`]: quantifiers over
+    /// many variables of many objects.
+    #[error("{}: checking it took more than {limit} steps (assignments of quantified variables and atoms built); the validator gave up", if *step == 0 { "the goal".to_string() } else { format!("step {step}") })]
+    TooMuchWork {
+        /// Step number, 0 for the goal.
+        step: usize,
+        /// The bound.
+        limit: u64,
+    },
     /// The plan ran but the goal does not hold at its end.
     #[error("after all {steps} step(s) the goal does not hold: {why}")]
     Goal {
@@ -104,6 +119,7 @@ impl ValidationError {
             | ValidationError::Precondition { step, .. }
             | ValidationError::MissingCost { step, .. }
             | ValidationError::CostOverflow { step, .. } => Some(*step),
+            ValidationError::TooMuchWork { step, .. } => (*step > 0).then_some(*step),
         }
     }
 }
@@ -114,6 +130,8 @@ struct World<'a> {
     domain: &'a Domain,
     objects: HashMap<&'a str, &'a [String]>,
     state: HashSet<GroundAtom>,
+    /// Work spent on the current step; past [`MAX_WORK`] every search for an assignment stops.
+    work: Cell<u64>,
 }
 
 type Env = Vec<(String, String)>;
@@ -150,36 +168,53 @@ impl World<'_> {
         v
     }
 
-    /// Every assignment of `vars`, each as a full environment.
-    fn assignments(&self, vars: &[courtesy_pddl::TypedVar], env: &Env) -> Vec<Env> {
-        let mut out = vec![env.clone()];
-        for v in vars {
-            let objs = self.objects_of(&v.types);
-            out = out
-                .into_iter()
-                .flat_map(|e| {
-                    objs.iter().map(move |o| {
-                        let mut e = e.clone();
-                        e.push((v.name.clone(), o.clone()));
-                        e
-                    })
-                })
-                .collect();
+    /// `a` under `env`, counted as work: a quantified effect may make millions of atoms.
+    fn atom(&self, a: &Atom, env: &Env) -> GroundAtom {
+        self.work.set(self.work.get() + 1 + a.args.len() as u64);
+        ground(a, env)
+    }
+
+    fn exhausted(&self) -> bool {
+        self.work.get() > MAX_WORK
+    }
+
+    /// The first assignment of `vars` (extending `env`) for which `wanted` holds, tried in
+    /// order without listing them all; `None` if there is none or the work bound is reached.
+    fn find(
+        &self,
+        vars: &[courtesy_pddl::TypedVar],
+        env: &mut Env,
+        wanted: &mut dyn FnMut(&Self, &Env) -> bool,
+    ) -> Option<Env> {
+        let Some((v, rest)) = vars.split_first() else {
+            self.work.set(self.work.get() + 1);
+            return (!self.exhausted() && wanted(self, env)).then(|| env.clone());
+        };
+        for o in self.objects_of(&v.types) {
+            if self.exhausted() {
+                return None;
+            }
+            env.push((v.name.clone(), o));
+            let found = self.find(rest, env, wanted);
+            env.pop();
+            if found.is_some() {
+                return found;
+            }
         }
-        out
+        None
     }
 
     fn holds(&self, c: &Condition, env: &Env) -> bool {
         match c {
             Condition::Bool(b) => *b,
-            Condition::Atom(a) => self.state.contains(&ground(a, env)),
+            Condition::Atom(a) => self.state.contains(&self.atom(a, env)),
             Condition::Equal(a, b, _) => resolve(a, env) == resolve(b, env),
             Condition::Not(c) => !self.holds(c, env),
             Condition::And(cs) => cs.iter().all(|c| self.holds(c, env)),
             Condition::Or(cs) => cs.iter().any(|c| self.holds(c, env)),
             Condition::Imply(a, b) => !self.holds(a, env) || self.holds(b, env),
-            Condition::Exists(vs, c) => self.assignments(vs, env).iter().any(|e| self.holds(c, e)),
-            Condition::Forall(vs, c) => self.assignments(vs, env).iter().all(|e| self.holds(c, e)),
+            Condition::Exists(vs, c) => self.find(vs, &mut env.clone(), &mut |w, e| w.holds(c, e)).is_some(),
+            Condition::Forall(vs, c) => self.find(vs, &mut env.clone(), &mut |w, e| !w.holds(c, e)).is_none(),
         }
     }
 
@@ -209,8 +244,7 @@ impl World<'_> {
                 format!("no choice of {} satisfies an `exists`", names.join(" "))
             }
             Condition::Forall(vs, c) => {
-                let failing =
-                    self.assignments(vs, env).into_iter().find(|e| !self.holds(c, e)).unwrap_or_default();
+                let failing = self.find(vs, &mut env.clone(), &mut |w, e| !w.holds(c, e)).unwrap_or_default();
                 let bound: Vec<String> =
                     failing.iter().skip(env.len()).map(|(v, o)| format!("{v} = {o}")).collect();
                 format!("`forall` fails for {}: {}", bound.join(", "), self.why_not(c, &failing))
@@ -229,12 +263,14 @@ impl World<'_> {
     ) {
         match e {
             Effect::And(es) => es.iter().for_each(|e| self.effects(e, env, adds, dels, costs)),
-            Effect::Add(a) => adds.push(ground(a, env)),
-            Effect::Delete(a) => dels.push(ground(a, env)),
+            _ if self.exhausted() => {}
+            Effect::Add(a) => adds.push(self.atom(a, env)),
+            Effect::Delete(a) => dels.push(self.atom(a, env)),
             Effect::Forall(vs, e) => {
-                for env in self.assignments(vs, env) {
-                    self.effects(e, &env, adds, dels, costs);
-                }
+                self.find(vs, &mut env.clone(), &mut |w, env| {
+                    w.effects(e, env, adds, dels, costs);
+                    false
+                });
             }
             Effect::When(c, e) => {
                 if self.holds(c, env) {
@@ -249,7 +285,12 @@ impl World<'_> {
 /// Checks `plan` against `domain` and `problem`; on success, its cost under the problem's metric.
 pub fn validate(domain: &Domain, problem: &Problem, plan: &[PlanStep]) -> Result<u64, ValidationError> {
     let (cost, world) = execute(domain, problem, plan)?;
-    if !world.holds(&problem.goal, &Vec::new()) {
+    world.work.set(0);
+    let holds = world.holds(&problem.goal, &Vec::new());
+    if world.exhausted() {
+        return Err(ValidationError::TooMuchWork { step: 0, limit: MAX_WORK });
+    }
+    if !holds {
         return Err(ValidationError::Goal {
             steps: plan.len(),
             why: world.why_not(&problem.goal, &Vec::new()),
@@ -278,12 +319,13 @@ fn execute<'a>(
 ) -> Result<(u64, World<'a>), ValidationError> {
     let objects = problem.all_objects(domain).map(|o| (o.name.as_str(), o.types.as_slice())).collect();
     let state = problem.init.iter().map(|a| ground(a, &Vec::new())).collect();
-    let mut world = World { domain, objects, state };
+    let mut world = World { domain, objects, state, work: Cell::new(0) };
     let values: HashMap<(String, Vec<String>), u64> =
         problem.function_values.iter().map(|f| ((f.function.clone(), f.args.clone()), f.value)).collect();
     let mut total = 0u64;
     for (i, step) in plan.iter().enumerate() {
         let (n, text, line) = (i + 1, step.to_string(), step.line);
+        world.work.set(0);
         let Some(action) = domain.action(&step.action) else {
             return Err(ValidationError::UnknownAction { step: n, text, line, action: step.action.clone() });
         };
@@ -314,12 +356,19 @@ fn execute<'a>(
             }
             env.push((p.name.clone(), a.clone()));
         }
+        let too_much = || ValidationError::TooMuchWork { step: n, limit: MAX_WORK };
         if !world.holds(&action.precondition, &env) {
             let why = world.why_not(&action.precondition, &env);
+            if world.exhausted() {
+                return Err(too_much());
+            }
             return Err(ValidationError::Precondition { step: n, text, line, why });
         }
         let (mut adds, mut dels, mut costs) = (Vec::new(), Vec::new(), Vec::new());
         world.effects(&action.effect, &env, &mut adds, &mut dels, &mut costs);
+        if world.exhausted() {
+            return Err(too_much());
+        }
         if problem.metric == Metric::None {
             total += 1;
         } else {

@@ -113,15 +113,31 @@ impl Scenario {
         let (mut kind, mut seed, mut robots, mut edits, mut tasks) =
             (None, None, None, Vec::new(), Vec::new());
         let mut estimator = DEFAULT_ESTIMATOR;
+        let mut keys: Vec<&str> = Vec::new();
         for pair in text.split('&').filter(|p| !p.is_empty()) {
             let (key, value) = pair.split_once('=').ok_or_else(|| bad(pair, "expected key=value"))?;
+            if keys.contains(&key) {
+                return Err(bad(pair, &format!("`{key}` is given twice")));
+            }
+            keys.push(key);
             match key {
                 "w" => kind = Some(value.parse::<WorldKind>()?),
                 "s" => {
                     seed = Some(value.parse::<u64>().map_err(|_| bad(pair, "the seed is a whole number"))?)
                 }
                 "r" => {
-                    robots = Some(value.split('.').filter(|r| !r.is_empty()).map(str::to_string).collect())
+                    let names: Vec<String> =
+                        value.split('.').filter(|r| !r.is_empty()).map(str::to_string).collect();
+                    if let Some(odd) = names.iter().find(|r| !is_name(r)) {
+                        return Err(bad(
+                            pair,
+                            &format!("`{odd}` is not a robot name (letters, digits and `-`)"),
+                        ));
+                    }
+                    if let Some(twice) = names.iter().enumerate().find(|(i, r)| names[..*i].contains(r)) {
+                        return Err(bad(pair, &format!("robot `{}` is named twice", twice.1)));
+                    }
+                    robots = Some(names)
                 }
                 "e" => {
                     edits = value
@@ -169,12 +185,18 @@ fn task_text(t: &Task) -> String {
     s
 }
 
+/// Whether `s` is a name as worlds spell them: letters, digits and `-`. Anything else could not
+/// be a robot, task or object, and would not survive the trip through a link unchanged.
+fn is_name(s: &str) -> bool {
+    !s.is_empty() && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '-')
+}
+
 fn parse_task(text: &str) -> Result<Task, CoreError> {
     let p: Vec<&str> = text.split(':').collect();
-    if p.len() < 2 || p.iter().any(|s| s.is_empty()) {
+    if p.len() < 2 || !p.iter().all(|s| is_name(s)) {
         return Err(CoreError::Scenario {
             part: text.to_string(),
-            reason: "a task is robot:task[:argument]".into(),
+            reason: "a task is robot:task[:argument], each a name of letters, digits and `-`".into(),
         });
     }
     Ok(Task {
@@ -217,6 +239,10 @@ mod tests {
             ("w=home&s=1&t=kitchen", "a task is robot:task"),
             ("w=home&s=1&e=zap:x", "edits start with"),
             ("w=home&s=1&est=psychic", "the estimator is `learned` or `oracle`"),
+            ("w=home&s=1&r=kitchen.living.kitchen", "robot `kitchen` is named twice"),
+            ("w=restaurant&w=home&s=1", "`w` is given twice"),
+            ("w=home&s=1&r=kitchen.liv ing", "`liv ing` is not a robot name"),
+            ("w=home&s=1&t=kitchen:tidy up", "each a name of letters"),
         ] {
             let err = Scenario::decode(text).unwrap_err().to_string();
             assert!(err.contains(says), "{text}: {err}");

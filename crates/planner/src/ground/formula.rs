@@ -1,8 +1,8 @@
 //! Ground formulas: conditions instantiated under a binding, simplified against the static
 //! facts and reachability, then brought to disjunctive normal form.
 
+use super::budget::Budget;
 use super::lifted::*;
-use super::reach::forall;
 use crate::task::{Conjunction, FactId};
 use rustc_hash::FxHashMap;
 
@@ -77,17 +77,26 @@ fn or(parts: Vec<GFormula>) -> GFormula {
 }
 
 /// Instantiates `c` under `binding`; `positive` is false under an odd number of negations.
-pub fn ground(c: &LCond, binding: &mut Vec<ObjId>, positive: bool, o: &dyn AtomOracle) -> GFormula {
+/// Quantifiers are expanded within `budget`; once it runs out the result is incomplete, so the
+/// caller must check the budget.
+pub(crate) fn ground(
+    c: &LCond,
+    binding: &mut Vec<ObjId>,
+    positive: bool,
+    o: &dyn AtomOracle,
+    budget: &Budget,
+) -> GFormula {
     match c {
         LCond::Bool(b) => GFormula::Const(*b == positive),
+        LCond::Atom(_) if !budget.literal() => GFormula::Const(false),
         LCond::Atom(a) => match o.lookup(&key(a, binding)) {
             Ok(f) => GFormula::Lit(f, positive),
             Err(v) => GFormula::Const(v == positive),
         },
         LCond::Eq(a, b) => GFormula::Const((value(*a, binding) == value(*b, binding)) == positive),
-        LCond::Not(c) => ground(c, binding, !positive, o),
+        LCond::Not(c) => ground(c, binding, !positive, o, budget),
         LCond::And(cs) => {
-            let parts = cs.iter().map(|c| ground(c, binding, positive, o)).collect();
+            let parts = cs.iter().map(|c| ground(c, binding, positive, o, budget)).collect();
             if positive {
                 and(parts)
             } else {
@@ -95,7 +104,7 @@ pub fn ground(c: &LCond, binding: &mut Vec<ObjId>, positive: bool, o: &dyn AtomO
             }
         }
         LCond::Or(cs) => {
-            let parts = cs.iter().map(|c| ground(c, binding, positive, o)).collect();
+            let parts = cs.iter().map(|c| ground(c, binding, positive, o, budget)).collect();
             if positive {
                 or(parts)
             } else {
@@ -104,7 +113,7 @@ pub fn ground(c: &LCond, binding: &mut Vec<ObjId>, positive: bool, o: &dyn AtomO
         }
         LCond::Exists(vars, body) | LCond::Forall(vars, body) => {
             let mut parts = Vec::new();
-            forall(vars, binding, &mut |b| parts.push(ground(body, b, positive, o)));
+            budget.forall(vars, binding, &mut |b| parts.push(ground(body, b, positive, o, budget)));
             let conjunctive = matches!(c, LCond::Forall(..)) == positive;
             if conjunctive {
                 and(parts)
@@ -156,9 +165,23 @@ fn dnf_lits(f: &GFormula) -> Result<Vec<Vec<(FactId, bool)>>, usize> {
             out
         }
         GFormula::And(parts) => {
+            // Parts of one alternative (literals, conjunctions) extend every alternative in
+            // place and are normalised only before the next distribution and at the end: a
+            // conjunction of n literals (an expanded `forall`) costs O(n log n), not O(n²).
             let mut acc: Vec<Vec<(FactId, bool)>> = vec![vec![]];
+            let normalise_all = |acc: Vec<Vec<(FactId, bool)>>| {
+                let mut out: Vec<_> = acc.into_iter().filter_map(normalise).collect();
+                out.sort();
+                out.dedup();
+                out
+            };
             for p in parts {
                 let d = dnf_lits(p)?;
+                if d.len() == 1 {
+                    acc.iter_mut().for_each(|a| a.extend_from_slice(&d[0]));
+                    continue;
+                }
+                acc = normalise_all(acc);
                 if acc.len() * d.len() > MAX_DNF {
                     return Err(acc.len() * d.len());
                 }
@@ -167,19 +190,15 @@ fn dnf_lits(f: &GFormula) -> Result<Vec<Vec<(FactId, bool)>>, usize> {
                     for b in &d {
                         let mut c = a.clone();
                         c.extend_from_slice(b);
-                        if let Some(c) = normalise(c) {
-                            next.push(c);
-                        }
+                        next.push(c);
                     }
                 }
-                next.sort();
-                next.dedup();
                 acc = next;
                 if acc.is_empty() {
                     break;
                 }
             }
-            acc
+            normalise_all(acc)
         }
     })
 }

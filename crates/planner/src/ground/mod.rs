@@ -6,21 +6,19 @@
 //!    against the static facts and brought to DNF ([`formula`]); one operator per alternative,
 //!    as Fast Downward's translator does. Quantifiers and disjunctions are compiled away here.
 
+pub mod budget;
 pub(crate) mod formula;
 pub(crate) mod lifted;
 pub(crate) mod reach;
 
+pub use budget::{GroundLimits, DEFAULT_MAX_INSTANCES};
+
 use crate::task::{ConditionalEffect, Conjunction, Cost, FactId, Goal, Operator, Task};
+use budget::Budget;
 use courtesy_pddl as pddl;
 use formula::{dnf, ground, Facts, GFormula};
 use lifted::*;
-use reach::forall;
 use rustc_hash::FxHashMap;
-
-/// The most reachable action instances grounding makes by default: far beyond the paper's
-/// worlds (a few thousand) and the IPC suite's largest (tens of thousands), and small enough to
-/// stay within a browser tab's memory.
-pub const DEFAULT_MAX_INSTANCES: usize = 2_000_000;
 
 /// Why grounding failed.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -34,6 +32,31 @@ pub enum GroundError {
         limit: usize,
         /// How many instances its parameters' types allow (the product of their sizes).
         bound: String,
+    },
+    /// Grounding spent more work than the bound allows (see [`budget::WORK_PER_INSTANCE`]):
+    /// parameters or quantified variables that multiply out far beyond what the precondition
+    /// lets through.
+    #[error("{action}: grounding stopped after {work} steps (bindings of parameters and of quantified variables), nearly all of them rejected; raise the bound or constrain the parameters and quantifiers by type")]
+    TooMuchWork {
+        /// What was being grounded, e.g. ``action `move` ``.
+        action: String,
+        /// The bound on steps.
+        work: u64,
+    },
+    /// A formula with too many literals once its quantifiers are expanded (see
+    /// [`budget::MAX_FORMULA_LITERALS`]).
+    #[error("{what}: more than {limit} literals once its quantifiers are expanded; quantify over fewer or more tightly typed variables")]
+    FormulaTooLarge {
+        /// What was being grounded, e.g. ``action `move` ``.
+        what: String,
+        /// The bound.
+        limit: u64,
+    },
+    /// The deadline passed while grounding.
+    #[error("time limit reached while grounding ({stage})")]
+    TimeLimit {
+        /// `relaxed reachability` or `instantiation`.
+        stage: &'static str,
     },
     /// A formula whose DNF is too large (see [`formula::MAX_DNF`]).
     #[error("{what}: the condition has more than {limit} alternatives in disjunctive normal form ({found}); simplify it")]
@@ -97,12 +120,14 @@ struct EffectGrounder<'a> {
     error: Option<GroundError>,
     action: &'a str,
     name: &'a str,
+    budget: &'a Budget,
 }
 
 impl EffectGrounder<'_> {
     fn walk(&mut self, e: &LEffect, binding: &mut Vec<ObjId>, cond: &GFormula, nested: bool) {
         match e {
             LEffect::And(es) => es.iter().for_each(|e| self.walk(e, binding, cond, nested)),
+            LEffect::Add(_) | LEffect::Del(_) if !self.budget.literal() => {}
             LEffect::Add(a) | LEffect::Del(a) => {
                 let add = matches!(e, LEffect::Add(_));
                 // Deleting an atom that is never true does nothing; an unreached add sits behind
@@ -112,7 +137,7 @@ impl EffectGrounder<'_> {
                 }
             }
             LEffect::When(c, e) => {
-                let c = ground(c, binding, true, self.facts);
+                let c = ground(c, binding, true, self.facts, self.budget);
                 let both = match (cond, c) {
                     (GFormula::Const(true), c) => c,
                     (a, c) => GFormula::And(vec![a.clone(), c]),
@@ -122,7 +147,8 @@ impl EffectGrounder<'_> {
                 }
             }
             LEffect::Forall(vars, e) => {
-                forall(vars, binding, &mut |b| self.walk(e, b, cond, true));
+                let budget = self.budget;
+                budget.forall(vars, binding, &mut |b| self.walk(e, b, cond, true));
             }
             LEffect::Cost(c) => {
                 if nested {
@@ -229,26 +255,39 @@ pub(crate) fn ground_task(
     domain: &pddl::Domain,
     problem: &pddl::Problem,
     fluent: &[&str],
-    max_instances: usize,
+    limits: GroundLimits,
 ) -> Result<Grounding, GroundError> {
     if let Some(f) = fluent.iter().find(|f| domain.predicate(f).is_none()) {
         return Err(GroundError::UnknownPredicate { name: f.to_string() });
     }
     let universe = Universe::new(domain, problem, fluent);
     let actions: Vec<LAction> = domain.actions.iter().map(|a| universe.action(a)).collect();
-    let reachable = reach::reach(&universe, &actions, max_instances)?;
-    let fact_of: FxHashMap<AtomKey, FactId> =
-        reachable.fluents.iter().enumerate().map(|(i, k)| (k.clone(), i as FactId)).collect();
-    let facts_names: Vec<String> = reachable.fluents.iter().map(|k| universe.atom_name(k)).collect();
+    let budget = Budget::new(limits);
+    let reachable = reach::reach(&universe, &actions, &budget)?;
+    let mut fact_of: FxHashMap<AtomKey, FactId> = FxHashMap::default();
+    let mut facts_names = Vec::with_capacity(reachable.fluents.len());
+    for (i, k) in reachable.fluents.iter().enumerate() {
+        if !budget.tick() {
+            return Err(GroundError::TimeLimit { stage: "instantiation" });
+        }
+        fact_of.insert(k.clone(), i as FactId);
+        facts_names.push(universe.atom_name(k));
+    }
     let has_costs = problem.metric == pddl::Metric::MinimizeTotalCost;
     let oracle = Facts { u: &universe, fact_of: &fact_of };
     let mut operators = Vec::new();
-    for (ai, params) in &reachable.instances {
-        let a = &actions[*ai];
+    for (ai, params) in reachable.instances() {
+        let a = &actions[ai];
+        let what = || format!("action `{}`", a.name);
+        if !budget.step() {
+            budget.check(what, "instantiation")?;
+        }
         let name = op_name(&universe, &a.name, params);
         let mut binding = vec![u32::MAX; a.num_vars];
         binding[..params.len()].copy_from_slice(params);
-        let pre = ground(&a.pre, &mut binding, true, &oracle);
+        budget.begin_formula();
+        let pre = ground(&a.pre, &mut binding, true, &oracle, &budget);
+        budget.check(what, "instantiation")?;
         let pre = dnf(&pre).map_err(|found| GroundError::TooComplex {
             what: format!("precondition of `{name}`"),
             limit: formula::MAX_DNF,
@@ -264,8 +303,11 @@ pub(crate) fn ground_task(
             error: None,
             action: &a.name,
             name: &name,
+            budget: &budget,
         };
+        budget.begin_formula();
         eg.walk(&a.effect, &mut binding, &GFormula::Const(true), false);
+        budget.check(what, "instantiation")?;
         if let Some(e) = eg.error {
             return Err(e);
         }
@@ -276,20 +318,31 @@ pub(crate) fn ground_task(
     for k in &universe.init_fluents {
         init.insert(fact_of[k]);
     }
-    let goal = ground_goal(&universe, &fact_of, &problem.goal)?;
+    let goal = ground_goal_within(&universe, &fact_of, &problem.goal, &budget)?;
     let task = Task { facts: facts_names, operators, init, goal, has_costs };
     Ok(Grounding { task, universe, fact_of })
 }
 
-/// Grounds a goal formula over the task's objects.
+/// Grounds a goal formula over the task's objects, within the default budget.
 pub(crate) fn ground_goal(
     universe: &Universe,
     fact_of: &FxHashMap<AtomKey, FactId>,
     goal: &pddl::Condition,
 ) -> Result<Goal, GroundError> {
+    ground_goal_within(universe, fact_of, goal, &Budget::new(GroundLimits::default()))
+}
+
+fn ground_goal_within(
+    universe: &Universe,
+    fact_of: &FxHashMap<AtomKey, FactId>,
+    goal: &pddl::Condition,
+    budget: &Budget,
+) -> Result<Goal, GroundError> {
     let (c, num_vars) = universe.condition(goal);
     let oracle = Facts { u: universe, fact_of };
-    let g = ground(&c, &mut vec![u32::MAX; num_vars], true, &oracle);
+    budget.begin_formula();
+    let g = ground(&c, &mut vec![u32::MAX; num_vars], true, &oracle, budget);
+    budget.check(|| "the goal".to_string(), "instantiation")?;
     let alternatives = dnf(&g).map_err(|found| GroundError::TooComplex {
         what: "goal".into(),
         limit: formula::MAX_DNF,

@@ -6,30 +6,106 @@
 //! the rest of the formula is left to instantiation, which checks it exactly. That keeps this an
 //! over-approximation: nothing reachable is ever missed.
 
+use super::budget::Budget;
 use super::lifted::*;
 use super::GroundError;
-use rustc_hash::{FxHashMap, FxHashSet};
+use hashbrown::HashTable;
+use rustc_hash::{FxHashMap, FxHashSet, FxHasher};
+use std::hash::Hasher;
 
-/// Atoms of one kind (static or fluent), indexed for joins.
+/// Atoms of one kind (static or fluent), indexed for joins. Each key is stored once, in its
+/// predicate's list; the hash set and the argument index refer to it by position.
 #[derive(Default)]
 struct AtomTable {
     by_pred: FxHashMap<PredId, Vec<AtomKey>>,
     /// (pred, argument position, object) -> indexes into `by_pred[pred]`.
     by_arg: FxHashMap<(PredId, u32, ObjId), Vec<u32>>,
-    set: FxHashSet<AtomKey>,
+    /// (pred, index into `by_pred[pred]`), hashed by the key.
+    set: HashTable<(PredId, u32)>,
+    /// Every atom as (pred, index), in insertion order.
+    order: Vec<(PredId, u32)>,
+}
+
+fn hash_key(key: &[u32]) -> u64 {
+    let mut h = FxHasher::default();
+    key.iter().for_each(|&x| h.write_u32(x));
+    h.finish()
 }
 
 impl AtomTable {
+    fn key(&self, (pred, i): (PredId, u32)) -> &AtomKey {
+        &self.by_pred[&pred][i as usize]
+    }
+
+    fn contains(&self, key: &[u32]) -> bool {
+        self.set.find(hash_key(key), |&at| &self.key(at)[..] == key).is_some()
+    }
+
+    /// Adds `key` unless present; says whether it was new.
     fn insert(&mut self, key: AtomKey) -> bool {
-        if !self.set.insert(key.clone()) {
+        if self.contains(&key) {
             return false;
         }
-        let list = self.by_pred.entry(key[0]).or_default();
+        let pred = key[0];
+        let list = self.by_pred.entry(pred).or_default();
         let idx = list.len() as u32;
         for (pos, &o) in key[1..].iter().enumerate() {
-            self.by_arg.entry((key[0], pos as u32, o)).or_default().push(idx);
+            self.by_arg.entry((pred, pos as u32, o)).or_default().push(idx);
         }
+        let h = hash_key(&key);
         list.push(key);
+        let by_pred = &self.by_pred;
+        self.set.insert_unique(h, (pred, idx), |&(p, i)| hash_key(&by_pred[&p][i as usize]));
+        self.order.push((pred, idx));
+        true
+    }
+
+    /// The atoms, in insertion order.
+    fn into_keys(mut self) -> Vec<AtomKey> {
+        self.order
+            .iter()
+            .map(|&(p, i)| std::mem::take(&mut self.by_pred.get_mut(&p).expect("listed")[i as usize]))
+            .collect()
+    }
+}
+
+/// The action instances of one action, parameters packed in one vector (`arity` per instance)
+/// and indexed by a hash table: millions of instances are millions of small arrays, which
+/// would otherwise be as many allocations to make and to free.
+struct Instances {
+    arity: usize,
+    params: Vec<ObjId>,
+    table: HashTable<u32>,
+}
+
+impl Instances {
+    fn new(arity: usize) -> Self {
+        Instances { arity, params: Vec::new(), table: HashTable::new() }
+    }
+
+    fn len(&self) -> usize {
+        self.params.len().checked_div(self.arity).unwrap_or(self.table.len())
+    }
+
+    fn get(&self, i: usize) -> &[ObjId] {
+        &self.params[i * self.arity..(i + 1) * self.arity]
+    }
+
+    fn contains(&self, p: &[ObjId]) -> bool {
+        self.table.find(hash_key(p), |&i| self.get(i as usize) == p).is_some()
+    }
+
+    /// Adds `p` unless present; says whether it was new.
+    fn insert(&mut self, p: &[ObjId]) -> bool {
+        if self.contains(p) {
+            return false;
+        }
+        let i = self.len() as u32;
+        self.params.extend_from_slice(p);
+        let (params, arity) = (&self.params, self.arity);
+        self.table.insert_unique(hash_key(p), i, |&j| {
+            hash_key(&params[j as usize * arity..(j as usize + 1) * arity])
+        });
         true
     }
 }
@@ -38,8 +114,16 @@ impl AtomTable {
 pub struct Reachable {
     /// Reachable fluent atoms, in discovery order (this order becomes the fact numbering).
     pub fluents: Vec<AtomKey>,
-    /// Reachable action instances: (action index, parameter objects), in discovery order.
-    pub instances: Vec<(usize, Box<[ObjId]>)>,
+    /// Reachable action instances: (action index, instance index), in discovery order.
+    order: Vec<(u32, u32)>,
+    per_action: Vec<Instances>,
+}
+
+impl Reachable {
+    /// The reachable action instances, in discovery order: (action index, parameter objects).
+    pub fn instances(&self) -> impl Iterator<Item = (usize, &[ObjId])> + '_ {
+        self.order.iter().map(|&(a, i)| (a as usize, self.per_action[a as usize].get(i as usize)))
+    }
 }
 
 /// The atoms that constrain a condition: positive atoms of its top-level conjunction, and
@@ -107,6 +191,7 @@ struct Join<'a> {
     fluents: &'a AtomTable,
     u: &'a Universe,
     params: &'a [std::rc::Rc<[ObjId]>],
+    budget: &'a Budget,
 }
 
 impl Join<'_> {
@@ -132,6 +217,9 @@ impl Join<'_> {
             LTerm::Var(_) => None,
         });
         let mut try_key = |key: &AtomKey, binding: &mut Vec<ObjId>| {
+            if !self.budget.step() {
+                return false;
+            }
             let mut newly = Vec::new();
             let mut ok = true;
             for (&t, &o) in atom.args.iter().zip(&key[1..]) {
@@ -171,14 +259,27 @@ impl Join<'_> {
     }
 
     fn free_params(&self, p: usize, binding: &mut Vec<ObjId>, out: &mut dyn FnMut(&[ObjId]) -> bool) -> bool {
+        // (In)equalities are checked as soon as both sides are bound, so that a chain of them
+        // prunes the enumeration instead of filtering its leaves.
+        let unbound = u32::MAX;
+        let consistent = self.plan.eqs.iter().all(|&(a, b, eq)| {
+            let (x, y) = (value(a, binding), value(b, binding));
+            x == unbound || y == unbound || (x == y) == eq
+        });
+        if !consistent {
+            return true;
+        }
         if p == self.params.len() {
-            let ok = self.plan.eqs.iter().all(|&(a, b, eq)| (value(a, binding) == value(b, binding)) == eq);
-            return !ok || out(&binding[..self.params.len()]);
+            return out(&binding[..self.params.len()]);
         }
         if binding[p] != u32::MAX {
             return self.free_params(p + 1, binding, out);
         }
         for &o in self.params[p].iter() {
+            if !self.budget.step() {
+                binding[p] = u32::MAX;
+                return false;
+            }
             binding[p] = o;
             if !self.free_params(p + 1, binding, out) {
                 binding[p] = u32::MAX;
@@ -196,9 +297,11 @@ fn reachable_adds(
     binding: &mut Vec<ObjId>,
     has: &dyn Fn(&AtomKey) -> bool,
     out: &mut Vec<AtomKey>,
+    budget: &Budget,
 ) {
     match e {
-        LEffect::And(es) => es.iter().for_each(|e| reachable_adds(e, binding, has, out)),
+        LEffect::And(es) => es.iter().for_each(|e| reachable_adds(e, binding, has, out, budget)),
+        LEffect::Add(_) if !budget.literal() => {}
         LEffect::Add(a) => out.push(key(a, binding)),
         LEffect::Del(_) | LEffect::Cost(_) => {}
         LEffect::When(c, e) => {
@@ -207,10 +310,12 @@ fn reachable_adds(
             let ok = atoms.iter().all(|a| has(&key(a, binding)))
                 && eqs.iter().all(|&(a, b, eq)| (value(a, binding) == value(b, binding)) == eq);
             if ok {
-                reachable_adds(e, binding, has, out);
+                reachable_adds(e, binding, has, out, budget);
             }
         }
-        LEffect::Forall(vars, e) => forall(vars, binding, &mut |b| reachable_adds(e, b, has, out)),
+        LEffect::Forall(vars, e) => {
+            budget.forall(vars, binding, &mut |b| reachable_adds(e, b, has, out, budget))
+        }
     }
 }
 
@@ -223,58 +328,48 @@ fn has_when(e: &LEffect) -> bool {
     }
 }
 
-/// Calls `f` once per assignment of `vars`.
-pub fn forall(
-    vars: &[(VarId, std::rc::Rc<[ObjId]>)],
-    binding: &mut Vec<ObjId>,
-    f: &mut dyn FnMut(&mut Vec<ObjId>),
-) {
-    let Some(((v, objs), rest)) = vars.split_first() else {
-        return f(binding);
-    };
-    for &o in objs.iter() {
-        binding[*v as usize] = o;
-        forall(rest, binding, f);
-    }
-    binding[*v as usize] = u32::MAX;
-}
-
-/// Runs the fixpoint, stopping with an error once more than `max_instances` action instances
-/// are reachable (checked as they are found, so the bound also bounds time and memory).
-pub fn reach(u: &Universe, actions: &[LAction], max_instances: usize) -> Result<Reachable, GroundError> {
+/// Runs the fixpoint, stopping with an error once more than the budget's instances are
+/// reachable (checked as they are found, so the bound also bounds memory) or its work or time
+/// is used up.
+pub(crate) fn reach(u: &Universe, actions: &[LAction], budget: &Budget) -> Result<Reachable, GroundError> {
+    let max_instances = budget.max_instances();
     let mut statics = AtomTable::default();
     for k in &u.static_init {
         statics.insert(k.clone());
     }
     let mut fluents = AtomTable::default();
-    let mut order = Vec::new();
     for k in &u.init_fluents {
-        if fluents.insert(k.clone()) {
-            order.push(k.clone());
-        }
+        fluents.insert(k.clone());
     }
     let plans: Vec<JoinPlan> = actions.iter().map(|a| plan_join(a, u)).collect();
-    let mut seen: FxHashSet<(usize, Box<[ObjId]>)> = FxHashSet::default();
-    let mut instances = Vec::new();
-    // Instances per action: a conditional effect may become reachable rounds after its action
-    // instance was first found, so those actions' instances are revisited every round.
-    let mut per_action: Vec<Vec<Box<[ObjId]>>> = vec![Vec::new(); actions.len()];
+    let mut per_action: Vec<Instances> = actions.iter().map(|a| Instances::new(a.params.len())).collect();
+    let mut instances: Vec<(u32, u32)> = Vec::new();
+    // A conditional effect may become reachable rounds after its action instance was first
+    // found, so those actions' instances are revisited every round.
     let conditional: Vec<bool> = actions.iter().map(|a| has_when(&a.effect)).collect();
     loop {
         let mut changed = false;
         for (ai, a) in actions.iter().enumerate() {
-            let mut found = Vec::new();
+            let what = || format!("action `{}`", a.name);
+            let mut found = Instances::new(a.params.len());
             {
-                let join =
-                    Join { plan: &plans[ai], statics: &statics, fluents: &fluents, u, params: &a.params };
+                let join = Join {
+                    plan: &plans[ai],
+                    statics: &statics,
+                    fluents: &fluents,
+                    u,
+                    params: &a.params,
+                    budget,
+                };
+                let known = &per_action[ai];
                 let mut binding = vec![u32::MAX; a.num_vars];
                 let within = join.run(0, &mut binding, &mut |params| {
-                    let k: Box<[ObjId]> = params.into();
-                    if !seen.contains(&(ai, k.clone())) {
-                        found.push(k);
+                    if !known.contains(params) {
+                        found.insert(params);
                     }
-                    seen.len() + found.len() <= max_instances
+                    instances.len() + found.len() <= max_instances
                 });
+                budget.check(what, "relaxed reachability")?;
                 if !within {
                     let bound = a.params.iter().fold(1u128, |n, objs| n.saturating_mul(objs.len() as u128));
                     return Err(GroundError::TooManyInstances {
@@ -284,31 +379,44 @@ pub fn reach(u: &Universe, actions: &[LAction], max_instances: usize) -> Result<
                     });
                 }
             }
-            let mut adds = Vec::new();
             let old = per_action[ai].len();
-            for params in found {
-                if seen.insert((ai, params.clone())) {
-                    instances.push((ai, params.clone()));
-                    per_action[ai].push(params);
+            for i in 0..found.len() {
+                if !budget.tick() {
+                    break;
+                }
+                if per_action[ai].insert(found.get(i)) {
+                    instances.push((ai as u32, per_action[ai].len() as u32 - 1));
                 }
             }
             let from = if conditional[ai] { 0 } else { old };
-            let has = |k: &AtomKey| statics.set.contains(k) || fluents.set.contains(k);
-            for params in &per_action[ai][from..] {
+            let has = |k: &AtomKey| statics.contains(k) || fluents.contains(k);
+            let mut adds = Vec::new();
+            for i in from..per_action[ai].len() {
+                if !budget.tick() {
+                    break;
+                }
                 let mut binding = vec![u32::MAX; a.num_vars];
-                binding[..params.len()].copy_from_slice(params);
-                reachable_adds(&a.effect, &mut binding, &has, &mut adds);
+                binding[..a.params.len()].copy_from_slice(per_action[ai].get(i));
+                budget.begin_formula();
+                reachable_adds(&a.effect, &mut binding, &has, &mut adds, budget);
+                if !budget.ok() {
+                    break;
+                }
             }
+            budget.check(what, "relaxed reachability")?;
             for k in adds {
-                if !u.is_static[k[0] as usize] && fluents.insert(k.clone()) {
-                    order.push(k);
+                if !budget.tick() {
+                    break;
+                }
+                if !u.is_static[k[0] as usize] && fluents.insert(k) {
                     changed = true;
                 }
             }
+            budget.check(what, "relaxed reachability")?;
         }
         if !changed {
             break;
         }
     }
-    Ok(Reachable { fluents: order, instances })
+    Ok(Reachable { fluents: fluents.into_keys(), order: instances, per_action })
 }

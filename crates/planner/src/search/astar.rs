@@ -23,7 +23,9 @@ pub(super) fn run(
     let mut seq = 0u64;
     let mut hval: Vec<Option<Cost>> = Vec::new();
     let root = space.root(init);
-    space.stats.evaluated += 1;
+    if let Some(limit) = limits.evaluate(space) {
+        return Outcome::LimitReached(limit);
+    }
     let Some(h0) = h.evaluate(init) else { return Outcome::Unsolvable };
     hval.push(Some(h0));
     open.push(Reverse((f_of(0, h0), h0, seq, root)));
@@ -47,7 +49,9 @@ pub(super) fn run(
             let new_g = g.saturating_add(cost);
             let (sid, new) = space.register(&succ, id, op, new_g);
             let hs = if new {
-                space.stats.evaluated += 1;
+                if let Some(limit) = limits.evaluate(space) {
+                    return Outcome::LimitReached(limit);
+                }
                 let v = h.evaluate(&succ);
                 hval.push(v);
                 v

@@ -18,7 +18,9 @@ pub(super) fn run(
     let mut preferred: Vec<Vec<OpId>> = Vec::new();
     let mut closed: Vec<bool> = Vec::new();
     let root = space.root(init);
-    space.stats.evaluated += 1;
+    if let Some(limit) = limits.evaluate(space) {
+        return Outcome::LimitReached(limit);
+    }
     let Some(h0) = h.evaluate(init) else { return Outcome::Unsolvable };
     preferred.push(h.preferred().to_vec());
     closed.push(false);
@@ -46,7 +48,9 @@ pub(super) fn run(
             if !new {
                 continue;
             }
-            space.stats.evaluated += 1;
+            if let Some(limit) = limits.evaluate(space) {
+                return Outcome::LimitReached(limit);
+            }
             let hs = h.evaluate(&succ);
             preferred.push(h.preferred().to_vec());
             closed.push(false);

@@ -17,7 +17,9 @@ pub(super) fn run(
 ) -> Outcome {
     let mut open: AlternationOpen<(u32, OpId)> = AlternationOpen::new();
     let root = space.root(init);
-    space.stats.evaluated += 1;
+    if let Some(limit) = limits.evaluate(space) {
+        return Outcome::LimitReached(limit);
+    }
     let Some(h0) = h.evaluate(init) else { return Outcome::Unsolvable };
     let mut best: Cost = h0;
     let mut ops = Vec::new();
@@ -51,7 +53,9 @@ pub(super) fn run(
             if !new {
                 continue;
             }
-            space.stats.evaluated += 1;
+            if let Some(limit) = limits.evaluate(space) {
+                return Outcome::LimitReached(limit);
+            }
             if let Some(hs) = h.evaluate(&succ) {
                 if hs < best {
                     best = hs;

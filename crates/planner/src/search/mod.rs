@@ -49,8 +49,11 @@ pub struct SearchOptions {
     pub heuristic: HeuristicKind,
     /// Give up after expanding this many states.
     pub max_expansions: u64,
-    /// Give up after registering this many states (bounds memory).
+    /// Give up after registering this many states.
     pub max_states: u64,
+    /// Give up once the registered states and their search nodes take more bytes than this
+    /// (a task of many facts has large states: this, not `max_states`, then bounds memory).
+    pub max_memory: u64,
     /// Give up after this long.
     pub time_limit: Option<Duration>,
     /// A*'s heuristic weight w in f = g + w·h (1: plain A*).
@@ -62,19 +65,29 @@ pub struct SearchOptions {
 }
 
 impl Default for SearchOptions {
-    /// ff-astar, one million expansions, ten million states, one minute.
+    /// ff-astar, one million expansions, ten million states, 512 MiB of states, one minute.
     fn default() -> Self {
         SearchOptions {
             algorithm: Algorithm::Astar,
             heuristic: HeuristicKind::FF,
             max_expansions: 1_000_000,
             max_states: 10_000_000,
+            max_memory: DEFAULT_MAX_MEMORY,
             time_limit: Some(Duration::from_secs(60)),
             weight: 1,
             unit_cost_heuristic: false,
         }
     }
 }
+
+/// [`SearchOptions::max_memory`]'s default: 512 MiB, so that a task at grounding's default
+/// bound (about 1.2 GB for two million operators) and its search stay under 2 GB together.
+pub const DEFAULT_MAX_MEMORY: u64 = 512 << 20;
+
+/// Bytes a search keeps per registered state besides the state itself: its node, its slot in
+/// the registry's table, its heuristic value and open-list entries, and vectors' spare capacity
+/// (measured: 10 million states of 2 words took 1.2 GB).
+const BYTES_PER_NODE: u64 = 104;
 
 /// Which limit stopped a search.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -84,6 +97,8 @@ pub enum Limit {
     Expansions,
     /// `max_states`.
     States,
+    /// `max_memory`.
+    Memory,
     /// `time_limit`.
     Time,
 }
@@ -93,6 +108,7 @@ impl std::fmt::Display for Limit {
         f.write_str(match self {
             Limit::Expansions => "expansion limit",
             Limit::States => "state limit",
+            Limit::Memory => "memory limit",
             Limit::Time => "time limit",
         })
     }
@@ -219,25 +235,60 @@ impl<'t> SearchSpace<'t> {
     }
 }
 
-/// Counts expansions and watches the clock.
+/// Counts expansions and evaluations against the limits and watches the clock.
 pub(crate) struct Limits {
     max_expansions: u64,
     max_states: u64,
+    max_memory: u64,
+    bytes_per_state: u64,
     deadline: Option<Instant>,
+    ticks: u64,
 }
 
+/// The clock is read every this many expansions and evaluations together: an evaluation of a
+/// large task can take a millisecond, and the deadline should be kept to a few.
+const CLOCK_EVERY: u64 = 8;
+
 impl Limits {
-    /// Counts one expansion; says which limit, if any, is now exceeded.
+    fn new(options: &SearchOptions, start: Instant, state_words: usize) -> Self {
+        Limits {
+            max_expansions: options.max_expansions,
+            max_states: options.max_states,
+            max_memory: options.max_memory,
+            bytes_per_state: state_words as u64 * 8 + BYTES_PER_NODE,
+            deadline: options.time_limit.map(|t| start + t),
+            ticks: 0,
+        }
+    }
+
+    /// Counts one expansion about to be made; says which limit, if any, forbids it.
     fn expand(&mut self, space: &mut SearchSpace<'_>) -> Option<Limit> {
-        space.stats.expanded += 1;
-        if space.stats.expanded > self.max_expansions {
+        if space.stats.expanded >= self.max_expansions {
             return Some(Limit::Expansions);
         }
-        if space.registry.len() as u64 > self.max_states {
+        space.stats.expanded += 1;
+        self.tick(space)
+    }
+
+    /// Counts one heuristic evaluation (made by the caller right after); says which limit, if
+    /// any, is now exceeded.
+    fn evaluate(&mut self, space: &mut SearchSpace<'_>) -> Option<Limit> {
+        space.stats.evaluated += 1;
+        self.tick(space)
+    }
+
+    fn tick(&mut self, space: &SearchSpace<'_>) -> Option<Limit> {
+        let states = space.registry.len() as u64;
+        if states > self.max_states {
             return Some(Limit::States);
         }
-        // The clock is read every 64 expansions: cheap natively, and in wasm `performance.now()`.
-        if space.stats.expanded % 64 == 0 && self.deadline.is_some_and(|d| Instant::now() >= d) {
+        if states.saturating_mul(self.bytes_per_state) > self.max_memory {
+            return Some(Limit::Memory);
+        }
+        // Read at the first tick too, so that a search given no time left stops at once.
+        let read = self.ticks % CLOCK_EVERY == 0;
+        self.ticks += 1;
+        if read && self.deadline.is_some_and(|d| Instant::now() >= d) {
             return Some(Limit::Time);
         }
         None
@@ -296,11 +347,7 @@ pub fn search(
         nodes: Vec::new(),
         stats: SearchStats::default(),
     };
-    let mut limits = Limits {
-        max_expansions: options.max_expansions,
-        max_states: options.max_states,
-        deadline: options.time_limit.map(|t| start + t),
-    };
+    let mut limits = Limits::new(options, start, init.words().len());
     let outcome = if goal.alternatives.is_empty() {
         Outcome::Unsolvable
     } else {
