@@ -122,8 +122,9 @@ fn replay(args: &SimulateArgs, text: &str) -> Result<(String, i32), Failure> {
     }
     let (_, steps) = Session::replay(&scenario, &PolicyKind::ALL, SamplingOptions::default())
         .map_err(|e| Failure::input(e.to_string()))?;
+    // Summed from 0.0: Rust's float sum of nothing is -0.0, which would print as `-0.0`.
     let totals: Vec<f64> =
-        (0..PolicyKind::ALL.len()).map(|p| steps.iter().map(|s| s[p].record.cost).sum()).collect();
+        (0..PolicyKind::ALL.len()).map(|p| steps.iter().fold(0.0, |t, s| t + s[p].record.cost)).collect();
     if args.json {
         let v = serde_json::json!({
             "scenario": scenario.encode(), "policies": PolicyKind::ALL, "totals": totals,

@@ -25,8 +25,8 @@ pub enum CoreError {
         /// Its tasks.
         known: String,
     },
-    /// A task named without the argument it takes.
-    #[error("`{task}` of `{robot}` needs its argument: one of {known}")]
+    /// A task named without the argument it takes, or with arguments it does not take.
+    #[error("`{task}` of `{robot}` is given as one of: {known}")]
     TaskArgument {
         /// The task given.
         task: String,

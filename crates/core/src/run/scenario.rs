@@ -33,6 +33,10 @@ pub struct Scenario {
     pub estimator: EstimatorKind,
 }
 
+/// The most edits a scenario may carry: a kitchen is built with tens; thousands of added
+/// objects make every "some mug" goal a disjunction too large to ground.
+pub const MAX_EDITS: usize = 1000;
+
 /// The estimator a scenario uses unless it says otherwise.
 pub const DEFAULT_ESTIMATOR: EstimatorKind = EstimatorKind::Learned;
 
@@ -144,7 +148,13 @@ impl Scenario {
                         .split(';')
                         .filter(|e| !e.is_empty())
                         .map(str::parse)
-                        .collect::<Result<_, _>>()?
+                        .collect::<Result<Vec<Edit>, _>>()?;
+                    if edits.len() > MAX_EDITS {
+                        return Err(bad(
+                            &format!("e=({} edits)", edits.len()),
+                            &format!("a scenario has at most {MAX_EDITS} edits"),
+                        ));
+                    }
                 }
                 "t" => {
                     tasks = value
@@ -247,6 +257,10 @@ mod tests {
             let err = Scenario::decode(text).unwrap_err().to_string();
             assert!(err.contains(says), "{text}: {err}");
         }
+        let many = format!("w=home&s=1&e={}", vec!["rmo:x"; MAX_EDITS + 1].join(";"));
+        let err = Scenario::decode(&many).unwrap_err().to_string();
+        assert!(err.contains("at most 1000 edits"), "{err}");
+        assert!(Scenario::decode(&format!("w=home&s=1&e={}", vec!["rmo:x"; MAX_EDITS].join(";"))).is_ok());
     }
 
     #[test]
@@ -258,10 +272,10 @@ mod tests {
         assert!(s.check(&w).unwrap_err().to_string().contains("`server` is not present"));
         let s = Scenario::decode("w=restaurant&s=1&r=server&t=server:serve-food").unwrap();
         let err = s.check(&w).unwrap_err().to_string();
-        assert!(
-            err.contains("`serve-food` of `server` needs its argument: one of serve-food table1"),
-            "{err}"
-        );
+        assert!(err.contains("`serve-food` of `server` is given as one of: serve-food table1"), "{err}");
+        let s = Scenario::decode("w=restaurant&s=1&r=cook&t=cook:make-oats:extra").unwrap();
+        let err = s.check(&w).unwrap_err().to_string();
+        assert!(err.contains("`make-oats` of `cook` is given as one of: make-oats"), "{err}");
         let s = Scenario::decode("w=restaurant&s=1&r=cook&t=cook:fly").unwrap();
         assert!(s.check(&w).unwrap_err().to_string().contains("not among the responsibilities"));
         let s = Scenario::decode("w=restaurant&s=1&e=mvo:bowl1:sink;rmf:stove").unwrap();

@@ -151,7 +151,7 @@ pub fn run_sequence_with(
         seed,
         robots: robots_present.to_vec(),
         policy: policy.kind().name().to_string(),
-        total_cost: steps.iter().map(|s| s.cost).sum(),
+        total_cost: steps.iter().fold(0.0, |t, s| t + s.cost),
         help_calls: steps.iter().map(|s| s.help_calls).sum(),
         steps,
         interludes,

@@ -246,13 +246,10 @@ impl World {
     pub fn task(&self, robot: &str, id: &str, args: &[String]) -> Result<Task, CoreError> {
         let resp = self.responsibilities(robot)?;
         let found = resp.tasks.iter().find(|(t, _)| t.id == id && t.args == args);
-        // A task that takes an argument (`serve-food table1`) named without it.
-        let takes: Vec<String> = resp
-            .tasks
-            .iter()
-            .filter(|(t, _)| t.id == id && args.is_empty())
-            .map(|(t, _)| t.to_string())
-            .collect();
+        // A task named with the wrong arguments (`serve-food` without its table, `make-oats
+        // extra`): the forms it does take.
+        let takes: Vec<String> =
+            resp.tasks.iter().filter(|(t, _)| t.id == id).map(|(t, _)| t.to_string()).collect();
         if found.is_none() && !takes.is_empty() {
             return Err(CoreError::TaskArgument {
                 task: id.to_string(),
