@@ -5,6 +5,7 @@
 #   edits     a world -> a sequence of edits from its own vocabulary -> exported PDDL read back
 #
 #   bash scripts/fuzz.sh [SECONDS per target, default 60] [TARGET ...]
+#   FUZZ_SEED=N bash scripts/fuzz.sh ...    # libFuzzer's seed (default 0: a random one)
 #
 # Installs cargo-fuzz when missing, seeds each target's corpus from the repository's own files,
 # and fails (exit 1) on the first crash, whose input libFuzzer saves under fuzz/artifacts/TARGET/.
@@ -46,7 +47,7 @@ for t in "${targets[@]}"; do
     echo "== fuzz $t for ${seconds} s"
     log=$(mktemp)
     if ! cargo fuzz run --sanitizer none -O "$t" "fuzz/corpus/$t" -- \
-        -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
+        -max_total_time="$seconds" -seed="${FUZZ_SEED:-0}" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
         -print_final_stats=1 > "$log" 2>&1; then
         grep -m1 -A4 "panicked" "$log" || tail -40 "$log"
         echo "fuzz $t: a crash, saved under fuzz/artifacts/$t/" >&2

@@ -26,4 +26,4 @@ echo "== the web app end to end in Chromium (cargo xtask e2e)"
 cargo xtask e2e --cli target/debug/courtesy
 
 echo "== fuzzing, 60 s per target (scripts/fuzz.sh)"
-bash scripts/fuzz.sh 60
+FUZZ_SEED=1 bash scripts/fuzz.sh 60

@@ -169,21 +169,32 @@ fn summary(rows: &[Row]) -> String {
         rows.iter().filter_map(|r| Some(r.expansions_per_s() / r.fd_expansions_per_s()?)).collect();
     let solved = rows.iter().filter(|r| r.cost.is_some()).count();
     let invalid = rows.iter().filter(|r| r.cost.is_some() && !r.valid).count();
-    format!(
-        "{solved}/{} solved, {invalid} invalid plans\n\
-         Fast Downward wall time / ours (parse+ground+search): geometric mean {:.1}x, median {:.1}x, min {:.1}x over {} instances\n\
-         one call / a repeated search on the grounded task: geometric mean {:.1}x\n\
-         expansions per second, ours / Fast Downward's (instances where FD searched >= 5 ms): geometric mean {:.2}x, median {:.2}x over {} instances\n",
-        rows.len(),
-        geomean(&wall),
-        median(wall.clone()),
-        wall.iter().copied().fold(f64::INFINITY, f64::min),
-        wall.len(),
-        geomean(&repeat),
-        geomean(&exp),
-        median(exp.clone()),
-        exp.len(),
-    )
+    let mut out = format!("{solved}/{} solved, {invalid} invalid plans\n", rows.len());
+    // Without reference figures (a suite with no results.csv) there is nothing to compare.
+    if wall.is_empty() {
+        out.push_str("Fast Downward wall time / ours: no reference figures in the suite's results.csv\n");
+    } else {
+        out.push_str(&format!(
+            "Fast Downward wall time / ours (parse+ground+search): geometric mean {:.1}x, median {:.1}x, min {:.1}x over {} instances\n",
+            geomean(&wall),
+            median(wall.clone()),
+            wall.iter().copied().fold(f64::INFINITY, f64::min),
+            wall.len(),
+        ));
+    }
+    out.push_str(&format!(
+        "one call / a repeated search on the grounded task: geometric mean {:.1}x\n",
+        geomean(&repeat)
+    ));
+    if !exp.is_empty() {
+        out.push_str(&format!(
+            "expansions per second, ours / Fast Downward's (instances where FD searched >= 5 ms): geometric mean {:.2}x, median {:.2}x over {} instances\n",
+            geomean(&exp),
+            median(exp.clone()),
+            exp.len(),
+        ));
+    }
+    out
 }
 
 /// Runs `bench-planner`.

@@ -637,6 +637,10 @@ fn bench_planner_refuses_missing_instances_and_garbage_references() {
     let (code, stdout, stderr) = run(&["bench-planner", "--suite", suite.to_str().unwrap(), "--repeat", "1"]);
     assert_eq!(code, 1, "{stdout}{stderr}");
     assert!(stdout.contains("could not run: gripper/prob99"), "{stdout}");
+    let suite = suites.join("no-reference");
+    let (code, stdout, stderr) = run(&["bench-planner", "--suite", suite.to_str().unwrap(), "--repeat", "1"]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("no reference figures") && !stdout.contains("NaN"), "{stdout}");
     let suite = suites.join("garbage-results");
     let (code, _, stderr) = run(&["bench-planner", "--suite", suite.to_str().unwrap(), "--repeat", "1"]);
     assert_eq!(code, 1, "{stderr}");

@@ -1,6 +1,6 @@
 //! The bounds on grounding's work, so that no input can take unbounded time or memory: how many
-//! action instances it may make, how many candidate bindings it may try on the way, and until
-//! when it may run.
+//! action instances it may make, how much work (candidate bindings, quantifier assignments,
+//! literals) it may spend on the way, how large one formula may grow, and until when it may run.
 
 use super::lifted::{ObjId, VarId};
 use super::GroundError;
@@ -13,10 +13,12 @@ use web_time::Instant;
 /// stay within a browser tab's memory.
 pub const DEFAULT_MAX_INSTANCES: usize = 2_000_000;
 
-/// Units of work grounding may spend per instance it is allowed to make. A unit is one
-/// candidate binding tried by relaxed reachability or one assignment of a quantifier's
-/// variables; an honest task spends a few per instance (the IPC suite at most 10), so this only
-/// stops inputs whose parameters or quantifiers multiply out far beyond what they let through.
+/// Units of work grounding may spend per instance it is allowed to make (so 128 million under
+/// the default bound, about half a second). A unit is one candidate binding tried by relaxed
+/// reachability, one assignment of a quantifier's variables or one literal made. The IPC suite
+/// spends 3 per instance it makes in most domains and 112 at most (tetris): far below this
+/// budget unless the instance bound is set near the task's size. It stops inputs whose
+/// parameters or quantifiers multiply out far beyond what they let through.
 pub const WORK_PER_INSTANCE: u64 = 64;
 
 /// The most literals one ground formula (a precondition, an effect condition, the goal) may
