@@ -90,8 +90,8 @@ fn bench_one(args: &BenchArgs, dir: &Path, inst: &HashMap<String, String>) -> Re
         load(&dir.join(&domain).join(field("domain_file")), &dir.join(&domain).join(field("problem_file")))?;
     let (d, p) = (loaded.domain.clone(), loaded.problem.clone());
     let start = Instant::now();
-    let limits = courtesy_planner::GroundLimits::instances(args.search.max_operators);
-    let grounded = Grounded::with_limits(loaded.domain, loaded.problem, limits)
+    // Not bounded by the time limit: grounding is timed here, not cut short.
+    let grounded = Grounded::with_limits(loaded.domain, loaded.problem, args.search.ground_limits(None))
         .map_err(|e| Failure::input(e.to_string()))?;
     let ground_ms = start.elapsed().as_secs_f64() * 1e3;
     let options = args.search.options();

@@ -20,13 +20,15 @@ mod validate_cmd;
 mod world_cmd;
 
 use clap::{Parser, Subcommand};
-
-#[global_allocator]
-static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 use courtesy_planner::{Algorithm, HeuristicKind, SearchOptions};
 use std::io::Write as _;
 use std::process::ExitCode;
 use std::time::Duration;
+
+// glibc's allocator took a quarter of a second to free a large grounded task after a time-out,
+// past `--time-limit`; mimalloc frees it at once (and plans the IPC suite as fast).
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 const EXIT_CODES: &str = "Exit codes: 0 solved (plan) or valid (validate); 1 input error (unreadable \
 file, PDDL error with file:line:column, bad option); 2 the task is unsolvable; 3 a limit was reached \
@@ -111,9 +113,9 @@ impl SearchArgs {
         }
     }
 
-    /// Grounding's bounds, giving up at `deadline`.
-    pub fn ground_limits(&self, deadline: std::time::Instant) -> courtesy_planner::GroundLimits {
-        courtesy_planner::GroundLimits::instances(self.max_operators).until(Some(deadline))
+    /// Grounding's bounds, giving up at `deadline` if there is one.
+    pub fn ground_limits(&self, deadline: Option<std::time::Instant>) -> courtesy_planner::GroundLimits {
+        courtesy_planner::GroundLimits::instances(self.max_operators).until(deadline)
     }
 }
 

@@ -31,7 +31,8 @@ pub fn run(args: &PlanArgs) -> Result<(String, i32), Failure> {
     let deadline = Instant::now() + Duration::from_secs_f64(args.search.time_limit);
     let loaded = load(&args.domain, &args.problem)?;
     let start = Instant::now();
-    let grounded = Grounded::with_limits(loaded.domain, loaded.problem, args.search.ground_limits(deadline));
+    let grounded =
+        Grounded::with_limits(loaded.domain, loaded.problem, args.search.ground_limits(Some(deadline)));
     let ground_ms = start.elapsed().as_secs_f64() * 1e3;
     let grounded = match grounded {
         Ok(g) => g,

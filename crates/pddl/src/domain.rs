@@ -121,10 +121,9 @@ pub fn parse_domain(src: &Source) -> Result<Domain> {
             }
         }
     }
-    let mut action_names = std::collections::HashSet::new();
     for a in action_exprs {
         let action = read_action(&r, &domain, &objects, a)?;
-        if !action_names.insert(action.name.clone()) {
+        if domain.action(&action.name).is_some() {
             return Err(r.error(
                 a.span(),
                 ErrorKind::Duplicate,

@@ -68,9 +68,18 @@ pub fn parse_problem(src: &Source, domain: &Domain) -> Result<Problem> {
                 }
                 // Under the closed world a negative fact says what is so anyway; one that
                 // contradicts a positive fact is a mistake, not a choice between them.
+                let positive: HashMap<(&str, &[Term]), &Atom> = if negated.is_empty() {
+                    HashMap::new()
+                } else {
+                    problem
+                        .init
+                        .iter()
+                        .map(|a| ((a.predicate.as_str(), a.args.as_slice()), a))
+                        .rev()
+                        .collect()
+                };
                 for not in &negated {
-                    let same = |a: &Atom| a.predicate == not.predicate && a.args == not.args;
-                    if let Some(pos) = problem.init.iter().find(|a| same(a)) {
+                    if let Some(pos) = positive.get(&(not.predicate.as_str(), not.args.as_slice())) {
                         let (line, _) = r.src.line_col(pos.span.start);
                         return Err(r.error(
                             not.span,
@@ -120,10 +129,10 @@ pub fn parse_problem(src: &Source, domain: &Domain) -> Result<Problem> {
     Ok(problem)
 }
 
-/// Reads one fact of `:init` into `problem`; a negative one is checked and returned.
 /// Where each function value of the init was given, to refuse a second one.
 type ValuesGiven = HashMap<(String, Vec<String>), crate::source::Span>;
 
+/// Reads one fact of `:init` into `problem`; a negative one is checked and returned.
 fn read_init_fact(
     scope: &Scope<'_>,
     fact: &SExpr,

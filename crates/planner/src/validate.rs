@@ -170,8 +170,12 @@ impl World<'_> {
 
     /// `a` under `env`, counted as work: a quantified effect may make millions of atoms.
     fn atom(&self, a: &Atom, env: &Env) -> GroundAtom {
-        self.work.set(self.work.get() + 1 + a.args.len() as u64);
+        self.spend(1 + a.args.len() as u64);
         ground(a, env)
+    }
+
+    fn spend(&self, units: u64) {
+        self.work.set(self.work.get() + units);
     }
 
     fn exhausted(&self) -> bool {
@@ -187,7 +191,7 @@ impl World<'_> {
         wanted: &mut dyn FnMut(&Self, &Env) -> bool,
     ) -> Option<Env> {
         let Some((v, rest)) = vars.split_first() else {
-            self.work.set(self.work.get() + 1);
+            self.spend(1);
             return (!self.exhausted() && wanted(self, env)).then(|| env.clone());
         };
         for o in self.objects_of(&v.types) {

@@ -87,9 +87,14 @@ impl Budget {
 
     /// One unit of work done; false once the work or the time is used up.
     pub fn step(&self) -> bool {
-        let before = self.work.get();
-        self.work.set(before + 1);
-        if (before + 1) % CLOCK_EVERY == 0 && self.limits.deadline.is_some_and(|d| Instant::now() >= d) {
+        self.count(&self.work)
+    }
+
+    /// Adds one to `counter`, reading the clock every [`CLOCK_EVERY`]; says [`Budget::ok`].
+    fn count(&self, counter: &Cell<u64>) -> bool {
+        let n = counter.get() + 1;
+        counter.set(n);
+        if n % CLOCK_EVERY == 0 && self.limits.deadline.is_some_and(|d| Instant::now() >= d) {
             self.out_of_time.set(true);
         }
         self.ok()
@@ -109,12 +114,7 @@ impl Budget {
 
     /// Bookkeeping done that does not count as work but takes time; false once the time is up.
     pub fn tick(&self) -> bool {
-        let t = self.ticks.get() + 1;
-        self.ticks.set(t);
-        if t % CLOCK_EVERY == 0 && self.limits.deadline.is_some_and(|d| Instant::now() >= d) {
-            self.out_of_time.set(true);
-        }
-        self.ok()
+        self.count(&self.ticks)
     }
 
     /// Whether there is work and time left.

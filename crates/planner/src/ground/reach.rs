@@ -84,7 +84,7 @@ impl Instances {
     }
 
     fn len(&self) -> usize {
-        self.params.len().checked_div(self.arity).unwrap_or(self.table.len())
+        self.table.len()
     }
 
     fn get(&self, i: usize) -> &[ObjId] {
