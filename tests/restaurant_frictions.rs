@@ -16,7 +16,7 @@ fn fixture_plan(problem: &str, drop_present: Option<&str>) -> Option<Vec<String>
         problem.init.retain(|a| !(a.predicate == "present" && a.to_string() == format!("(present {robot})")));
     }
     let g = Grounded::new(domain, problem).unwrap();
-    let plan = plan_task(&g, g.init(), g.goal())?;
+    let plan = plan_task(&g, g.init(), g.goal()).ok()?;
     Some(plan.names(g.task()).into_iter().map(str::to_string).collect())
 }
 

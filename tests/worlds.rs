@@ -86,7 +86,7 @@ fn every_task_solvable(kind: WorldKind) {
         let g = world.grounded().unwrap();
         for (task, start) in initial_tasks(&world) {
             let goal = world.goal(&task).unwrap();
-            let found = plan_task(&g, &start, &goal).is_some();
+            let found = plan_task(&g, &start, &goal).is_ok();
             assert!(found, "{} seed {seed}: `{task}` by {} has no plan", kind.name(), task.robot);
         }
     }

@@ -11,6 +11,12 @@
 ; wash, restock, cook), an idle robot that is present, (present ?h), can be called to do that
 ; one step: the help-* actions, at 100 s each.
 ;
+; Between two tasks the diners eat, which no action here models (the planner of one task never
+; plans it; Courtesy applies it to the state a task leaves, and an exported problem starts from
+; the state after it): every item that holds food is emptied - (contains ?i ?f) and (cooked ?i)
+; removed - and made (dirty ?i), where it stands. So a task that makes or serves food is real
+; work each time, and leaves washing and restocking behind.
+;
 ; Acting on an item at a place (pick, place, pour, plate) needs the robot to reach that place.
 ; Costs are tenths of a second: move = travel time between the two fixtures, other actions 1 s,
 ; help 100 s.

@@ -713,7 +713,10 @@ pub fn ipc_plan(v: &StepView) -> String {
     let r = &v.record;
     let mut out = format!("; {} plan of step {}: {}: {}\n", v.policy, r.step, r.robot, r.task);
     if r.failed {
-        out.push_str("; no plan was found\n");
+        match r.failure {
+            Some(why) => out.push_str(&format!("; no plan was found: {why}\n")),
+            None => out.push_str("; no plan was found\n"),
+        }
         return out;
     }
     for a in &r.plan {

@@ -295,12 +295,12 @@ fn write_outputs(args: &BenchArgs, report: &Report) -> Result<(), Failure> {
     } else {
         args.world.name().to_string()
     };
-    let mut csv = String::from("world,robots,policy,sequences,mean_total_cost,ci95,mean_help_calls,failed_tasks,mean_step_ms,median_step_ms\n");
+    let mut csv = String::from("world,robots,policy,sequences,mean_total_cost,ci95,mean_help_calls,failed_tasks,unsolvable_tasks,failure_cost_pct,mean_cost_without_failures,zero_cost_tasks_pct,mean_step_ms,median_step_ms\n");
     for c in &report.configs {
         for (name, p) in &c.summary.policies {
             let _ = writeln!(
                 csv,
-                "{},{},{name},{},{:.2},{:.2},{:.3},{},{:.2},{:.2}",
+                "{},{},{name},{},{:.2},{:.2},{:.3},{},{},{:.2},{:.2},{:.2},{:.2},{:.2}",
                 report.world,
                 c.setting.name,
                 c.summary.sequences,
@@ -308,6 +308,10 @@ fn write_outputs(args: &BenchArgs, report: &Report) -> Result<(), Failure> {
                 p.ci95,
                 p.mean_help_calls,
                 p.failed_tasks,
+                p.unsolvable_tasks,
+                p.failure_cost_pct,
+                p.mean_cost_without_failures,
+                p.zero_cost_tasks_pct,
                 p.mean_step_ms,
                 p.median_step_ms
             );
@@ -395,6 +399,31 @@ fn table(report: &Report, args: &BenchArgs) -> String {
             })
             .collect();
         let _ = writeln!(out, "  step time ms (mean/median): {}", ms.join(", "));
+        let failures: Vec<String> = c
+            .setting
+            .arms
+            .iter()
+            .map(|r| {
+                let p = &c.summary.policies[r.name()];
+                format!(
+                    "{} {} ({} unsolvable, {} at limits; {:.0}% of cost; {:.1} s without)",
+                    r.name(),
+                    p.failed_tasks,
+                    p.unsolvable_tasks,
+                    p.failed_tasks - p.unsolvable_tasks,
+                    p.failure_cost_pct,
+                    p.mean_cost_without_failures
+                )
+            })
+            .collect();
+        let _ = writeln!(out, "  failed tasks: {}", failures.join(", "));
+        let zero: Vec<String> = c
+            .setting
+            .arms
+            .iter()
+            .map(|r| format!("{} {:.1}%", r.name(), c.summary.policies[r.name()].zero_cost_tasks_pct))
+            .collect();
+        let _ = writeln!(out, "  tasks at no cost (goal already held): {}", zero.join(", "));
     }
     let _ = writeln!(out, "\nwall time {} ; results in {}", duration(report.wall_s), args.out.display());
     out

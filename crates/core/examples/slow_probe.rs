@@ -24,7 +24,7 @@ fn main() {
     for (k, t) in tasks.iter().enumerate() {
         let s = world.with_acting(&state, &t.robot).expect("robot");
         let goal = world.goal(t).expect("goal");
-        let Some(base) = plan_task(&g, &s, &goal) else { continue };
+        let Ok(base) = plan_task(&g, &s, &goal) else { continue };
         let candidates = focused_sampling(&world, &g, &s, &goal, &base, &SamplingOptions::default());
         for (ci, c) in candidates.iter().enumerate() {
             for r in world.responsibilities.iter().filter(|r| robots.contains(&r.robot)) {

@@ -88,7 +88,7 @@ pub fn focused_sampling(
         if proxy_goal.alternatives.is_empty() || proxy_goal.holds(&base_end) {
             continue;
         }
-        let Some(plan) = plan_with(grounded, start, &proxy_goal, &portfolio) else { continue };
+        let Ok(plan) = plan_with(grounded, start, &proxy_goal, &portfolio) else { continue };
         let end = plan.end_state(task, start);
         let help = help_calls(grounded, &plan);
         if !goal.holds(&end) || help > base_help || !seen.insert(end.clone()) {

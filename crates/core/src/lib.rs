@@ -39,7 +39,7 @@ pub use policy::proactive::{Proactive, ProactiveOptions};
 pub use policy::{Decision, Interlude, Policy, PolicyKind, ScoredCandidate, StepContext};
 pub use run::scenario::Scenario;
 pub use run::sequence::{
-    draw_sequence, run_sequence, run_sequence_with, simulate, SequenceResult, StepRecord,
+    assign, draw_sequence, run_sequence, run_sequence_with, simulate, Assignment, SequenceResult, StepRecord,
 };
 pub use run::session::{Session, StepView};
 pub use world::fact::Fact;

@@ -5,6 +5,7 @@ use super::map::ROBOT_COLOURS;
 use crate::app::App;
 use crate::model::{Model, Msg, Selection, MAX_RUN};
 use crate::scene::{is_help, Scene};
+use courtesy_core::planning::Failure;
 use courtesy_core::world::edit::{self, Edit};
 use courtesy_core::WorldKind;
 use courtesy_core::{EstimatorKind, PolicyKind};
@@ -310,14 +311,29 @@ pub fn policies(model: &Model, link: &Scope<App>) -> Html {
                 r.task,
                 r.cost,
                 if r.help_calls > 0 { format!(", {} help", r.help_calls) } else { String::new() },
-                if r.failed { " (no plan)" } else { "" }
+                match r.failure {
+                    Some(Failure::Unsolvable) => " (no plan: nobody present can do it)",
+                    Some(Failure::LimitReached) => " (no plan: the searches reached their limits)",
+                    None if r.failed => " (no plan)",
+                    None => "",
+                }
             );
+            let world_did = |lines: &[String], said: &'static str| {
+                (!lines.is_empty()).then(|| {
+                    let items = lines.iter().map(|a| html! { <li>{ a }</li> });
+                    html! { <div class="afterwards"><span class="hint">{ said }</span><ul>{ for items }</ul></div> }
+                })
+            };
+            let beforehand = world_did(&r.beforehand, "first, food not served was thrown out:");
+            let afterwards = world_did(&r.afterwards, "then the diners ate:");
             html! {
                 <li class={classes!("step", (r.help_calls > 0).then_some("has-help"))} data-step={r.step.to_string()}
                     data-cost={format!("{:.1}", r.cost)} data-ms={format!("{:.1}", r.planner_ms)} data-step-ms={format!("{:.1}", s.ms)}>
                     <details open={last}>
                         <summary>{ summary }</summary>
+                        { for beforehand }
                         { plan_list(&r.plan) }
+                        { for afterwards }
                     </details>
                 </li>
             }

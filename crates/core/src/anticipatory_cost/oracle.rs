@@ -4,15 +4,16 @@
 
 use crate::anticipatory_cost::Estimator;
 use crate::error::CoreError;
-use crate::planning::plan_task;
 use crate::planning::FAILED_TASK_COST;
+use crate::planning::{plan_task, relaxed_unsolvable};
 use crate::world::task::Task;
 use crate::world::World;
 use courtesy_planner::{Goal, Grounded, State};
 use std::collections::HashMap;
 use std::sync::Arc;
 
-/// The exact expectation: `V_ap^r(s) = Σ_τ P_r(τ) · cost(plan for τ from s)`, with the plan
+/// The exact expectation: `V_ap^r(s) = Σ_τ P_r(τ) · cost(plan for τ from s)` over the tasks
+/// that need doing in s, their probabilities renormalised ([`expectation`]), with the plan
 /// found by the same searches the robots execute ([`plan_task`]); a task with no plan counts
 /// [`FAILED_TASK_COST`], as it does in a sequence. Values are cached by (robot, state): the
 /// terminal states of candidate plans repeat across steps and policies.
@@ -49,20 +50,25 @@ impl OracleEstimator {
     /// probability: the terms of the expectation, for people who want to see them.
     pub fn task_costs(&mut self, state: &State, robot: &str) -> Result<Vec<(Task, f64, u64)>, CoreError> {
         let start = self.world.with_acting(state, robot)?;
-        Ok(self.costs_from(&start, robot))
+        Ok(self.costs_from(&start, robot)?.into_iter().map(|t| (t.task, t.probability, t.cost)).collect())
     }
 
     /// The terms of the expectation from `start`, in which `robot` (checked) already acts.
-    fn costs_from(&mut self, start: &State, robot: &str) -> Vec<(Task, f64, u64)> {
+    fn costs_from(&mut self, start: &State, robot: &str) -> Result<Vec<Term>, CoreError> {
         // Every robot has responsibilities.
         let tasks = &self.goals[robot];
         let mut out = Vec::with_capacity(tasks.len());
         for (task, goal, p) in tasks {
             self.searches += 1;
-            let cost = plan_task(&self.grounded, start, goal).map_or(FAILED_TASK_COST, |plan| plan.cost);
-            out.push((task.clone(), *p, cost));
+            // Each task starts where the world puts it (a make-* throws out stale food).
+            let (from, _) = self.world.start_of(start, task)?;
+            let (cost, replacement) = match plan_task(&self.grounded, &from, goal) {
+                Ok(plan) => (plan.cost, plan.cost > 0),
+                Err(_) => (FAILED_TASK_COST, !relaxed_unsolvable(&self.grounded, &from, goal)),
+            };
+            out.push(Term { task: task.clone(), probability: *p, cost, replacement });
         }
-        out
+        Ok(out)
     }
 
     fn value(&mut self, state: &State, robot: &str) -> Result<f64, CoreError> {
@@ -70,9 +76,42 @@ impl OracleEstimator {
         if let Some(&v) = self.cache.get(&key) {
             return Ok(v);
         }
-        let v = self.costs_from(&key.1, robot).iter().map(|(_, p, c)| p * *c as f64).sum();
+        let v = expectation(&self.costs_from(&key.1, robot)?);
         self.cache.insert(key, v);
         Ok(v)
+    }
+}
+
+/// One task's part in the expectation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Term {
+    /// The task.
+    pub task: Task,
+    /// P_r(τ).
+    pub probability: f64,
+    /// What it costs from the state, in tenths ([`FAILED_TASK_COST`] if it has no plan; 0 if
+    /// its goal holds).
+    pub cost: u64,
+    /// Whether it may replace a task whose goal holds: it needs doing and relaxed
+    /// reachability does not prove it impossible.
+    pub replacement: bool,
+}
+
+/// The expected cost of the task a robot is assigned next, as
+/// [`crate::run::sequence::Assignment::Needed`] assigns it: a drawn task that needs doing is
+/// planned (or fails); one whose goal holds (cost 0) is replaced by a task drawn among the
+/// replacements, probabilities renormalised, or stands if there is none.
+pub fn expectation(terms: &[Term]) -> f64 {
+    let drawn: f64 = terms.iter().map(|t| t.probability * t.cost as f64).sum();
+    let holds: f64 = terms.iter().filter(|t| t.cost == 0).map(|t| t.probability).sum();
+    let (mass, sum) = terms
+        .iter()
+        .filter(|t| t.replacement)
+        .fold((0.0, 0.0), |(m, s), t| (m + t.probability, s + t.probability * t.cost as f64));
+    if mass > 0.0 {
+        drawn + holds * sum / mass
+    } else {
+        drawn
     }
 }
 
@@ -106,7 +145,12 @@ mod tests {
         for (i, r) in robots.iter().enumerate() {
             let terms = oracle.task_costs(&state, r).unwrap();
             assert_eq!(terms.len(), world.responsibilities(r).unwrap().tasks.len());
-            let expected: f64 = terms.iter().map(|(_, p, c)| p * *c as f64).sum();
+            // Every task can be done from here, so each that needs doing is a replacement.
+            assert!(terms.iter().all(|(_, _, c)| *c < FAILED_TASK_COST), "{r}: {terms:?}");
+            let drawn: f64 = terms.iter().map(|(_, p, c)| p * *c as f64).sum();
+            let holds: f64 = terms.iter().filter(|(_, _, c)| *c == 0).map(|(_, p, _)| p).sum();
+            let needed: f64 = terms.iter().filter(|(_, _, c)| *c > 0).map(|(_, p, _)| p).sum();
+            let expected = drawn + holds * drawn / needed;
             assert!((v[0][i] - expected).abs() < 1e-9, "{r}: {} != {expected}", v[0][i]);
             assert!(v[0][i] > 0.0);
         }
@@ -115,6 +159,24 @@ mod tests {
         assert_eq!(again, v);
         assert_eq!(oracle.searches(), after_terms, "a cached state was planned again");
         assert!(searches > 0);
+    }
+
+    #[test]
+    fn a_task_that_holds_is_replaced_in_the_expectation_by_one_that_needs_doing() {
+        let t = |id: &str, probability: f64, cost: u64, replacement: bool| Term {
+            task: Task { robot: "cleaner".into(), id: id.into(), args: vec![] },
+            probability,
+            cost,
+            replacement,
+        };
+        // Half the mass holds (cost 0): it goes to b and c as they are drawn among
+        // themselves; d is impossible, so it is drawn as itself only.
+        let terms =
+            [t("a", 0.4, 0, false), t("b", 0.2, 100, true), t("c", 0.2, 300, true), t("d", 0.2, 4000, false)];
+        assert!((expectation(&terms) - (880.0 + 0.4 * 200.0)).abs() < 1e-9);
+        assert_eq!(expectation(&[t("a", 1.0, 0, false)]), 0.0);
+        let none_holds = [t("b", 0.4, 10, true), t("c", 0.6, 20, true)];
+        assert!((expectation(&none_holds) - 16.0).abs() < 1e-9);
     }
 
     #[test]

@@ -361,8 +361,9 @@ mod tests {
         let state = world.initial_state(&present).unwrap();
         let g = scene_graph(&world, &state, FeatureSchema::shipped()).unwrap();
         assert_eq!(g.node_count(), node_count_of(&world));
-        // Seed 1 (see `courtesy world --kind restaurant --seed 1`): mug2 dirty on the high shelf,
-        // pan3 on the stove, the cook at the fridge; the cleaner is not present.
+        // Seed 1 (see `courtesy world --kind restaurant --seed 1 --task make-oats --robot cook
+        // --export DIR`): mug2 dirty on the counter, pan3 on the high shelf, the cook at the
+        // rack; the cleaner is not present.
         assert_eq!(feature(&g, "mug2", "dirty"), 1.0);
         assert_eq!(feature(&g, "mug1", "dirty"), 0.0);
         assert_eq!(feature(&g, "high-shelf", "high"), 1.0);
@@ -371,9 +372,10 @@ mod tests {
         assert_eq!(feature(&g, "stove", "reach:0"), 1.0, "the cook reaches the stove");
         assert_eq!(feature(&g, "stove", "reach:1"), 0.0, "the server does not");
         assert_eq!(feature(&g, "pasta-box1", "box-of:pasta"), 1.0);
-        assert!(neighbours(&g, "stove").contains(&"pan3".to_string()));
+        assert!(neighbours(&g, "high-shelf").contains(&"pan3".to_string()));
+        assert!(neighbours(&g, "counter").contains(&"mug2".to_string()));
         assert!(neighbours(&g, "stove").contains(&"kitchen".to_string()));
-        assert_eq!(neighbours(&g, "cook"), vec!["fridge".to_string()]);
+        assert_eq!(neighbours(&g, "cook"), vec!["rack".to_string()]);
         assert_eq!(neighbours(&g, "kitchen").iter().filter(|n| *n == "dining-room").count(), 1);
         let a = g.adjacency();
         let n = g.node_count();

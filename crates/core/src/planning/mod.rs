@@ -5,13 +5,49 @@
 use crate::error::CoreError;
 use crate::world::task::Task;
 use crate::world::World;
-use courtesy_planner::{Algorithm, Cost, Goal, Grounded, Outcome, Plan, SearchOptions, State};
+use courtesy_planner::{Algorithm, Cost, Goal, Grounded, HeuristicKind, Outcome, Plan, SearchOptions, State};
+use serde::{Deserialize, Serialize};
 use std::time::Duration;
 
-/// What a task costs when no plan is found for it, in tenths of a second (400 s: four help
-/// calls, the lab code's ratio of failure charge to help cost). The task is then skipped and
+/// What one `help-*` action costs, in tenths of a second (100 s, the paper's; the domains
+/// write it as `(increase (total-cost) 1000)`).
+pub const HELP_COST: Cost = 1000;
+
+/// What a task costs when no plan is found for it, in tenths of a second: four help calls
+/// (400 s), the lab code's ratio of failure charge to help cost. The task is then skipped and
 /// the world left as it was.
-pub const FAILED_TASK_COST: Cost = 4000;
+pub const FAILED_TASK_COST: Cost = 4 * HELP_COST;
+
+/// Why a task has no plan.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Failure {
+    /// A search proved that none exists (relaxed reachability, or the whole reachable state
+    /// space searched): nobody present can do some step of it.
+    Unsolvable,
+    /// Every search stopped at its limits, the larger budget of [`retry_search_portfolio`]
+    /// included: a plan may exist.
+    LimitReached,
+}
+
+impl Failure {
+    /// `unsolvable` or `limit-reached`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Failure::Unsolvable => "unsolvable",
+            Failure::LimitReached => "limit-reached",
+        }
+    }
+}
+
+impl std::fmt::Display for Failure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Failure::Unsolvable => "no plan exists with the robots present",
+            Failure::LimitReached => "the searches reached their limits (a plan may exist)",
+        })
+    }
+}
 
 /// The searches every policy (and the oracle) uses for one task, tried in turn: weighted A*
 /// (w = 2) with h_FF, close to the paper's "ff-astar" in plan cost, for the tasks it finishes
@@ -56,6 +92,36 @@ pub fn task_search_portfolio() -> [SearchOptions; 4] {
 /// The per-stage time limit of [`task_search_portfolio`].
 const GUARD_TIME: Duration = Duration::from_secs(60);
 
+/// The larger budget a task gets when every search of [`task_search_portfolio`] stopped at its
+/// caps, before it is failed: weighted A* (w = 2) with h_add instead of h_FF, then the greedy
+/// searches with twenty times their expansions. A task that these do not solve either is failed
+/// as [`Failure::LimitReached`], not as unsolvable. The h_add stage is there because h_FF can
+/// mislead every search of the portfolio: two `clear-containers` tasks met along three-robot
+/// sequences (six and nine items at the sink; seeds 2 and 11) exhausted 300,000 eager and lazy
+/// greedy expansions and A* with h_FF at every weight from 1 to 5, and A* with h_add solved
+/// each in 0.01 s.
+pub fn retry_search_portfolio() -> [SearchOptions; 3] {
+    let greedy = |algorithm, max_expansions| SearchOptions {
+        algorithm,
+        unit_cost_heuristic: true,
+        max_expansions,
+        time_limit: Some(GUARD_TIME),
+        ..SearchOptions::default()
+    };
+    [
+        SearchOptions {
+            algorithm: Algorithm::Astar,
+            heuristic: HeuristicKind::Add,
+            weight: 2,
+            max_expansions: 50_000,
+            time_limit: Some(GUARD_TIME),
+            ..SearchOptions::default()
+        },
+        greedy(Algorithm::Gbfs, 20_000),
+        greedy(Algorithm::LazyGbfs, 200_000),
+    ]
+}
+
 /// The cheaper searches for proxy tasks of focused sampling: a proxy that these do not solve
 /// is dropped, not chased (there are many proxies, and the base plan is always a candidate).
 pub fn proxy_search_portfolio() -> [SearchOptions; 2] {
@@ -63,9 +129,13 @@ pub fn proxy_search_portfolio() -> [SearchOptions; 2] {
     [astar, greedy]
 }
 
-/// Plans `goal` from `state` with [`task_search_portfolio`]; `None` if no search found a plan.
-pub fn plan_task(grounded: &Grounded, state: &State, goal: &Goal) -> Option<Plan> {
-    plan_with(grounded, state, goal, &task_search_portfolio())
+/// Plans `goal` from `state` with [`task_search_portfolio`], then, if every search stopped at
+/// its caps, with [`retry_search_portfolio`]; the failure says which way none was found.
+pub fn plan_task(grounded: &Grounded, state: &State, goal: &Goal) -> Result<Plan, Failure> {
+    match plan_with(grounded, state, goal, &task_search_portfolio()) {
+        Err(Failure::LimitReached) => plan_with(grounded, state, goal, &retry_search_portfolio()),
+        found => found,
+    }
 }
 
 /// Plans `goal` from `state` with each of `portfolio` in turn until one finds a plan or proves
@@ -75,18 +145,26 @@ pub fn plan_with(
     state: &State,
     goal: &Goal,
     portfolio: &[SearchOptions],
-) -> Option<Plan> {
+) -> Result<Plan, Failure> {
     if goal.holds(state) {
-        return Some(Plan::default());
+        return Ok(Plan::default());
     }
     for options in portfolio {
         match grounded.search(state, goal, options).outcome {
-            Outcome::Solved(plan) => return Some(plan),
-            Outcome::Unsolvable => return None,
+            Outcome::Solved(plan) => return Ok(plan),
+            Outcome::Unsolvable => return Err(Failure::Unsolvable),
             Outcome::LimitReached(_) => {}
         }
     }
-    None
+    Err(Failure::LimitReached)
+}
+
+/// Whether relaxed reachability alone proves that `goal` cannot be reached from `state` (no
+/// search: one evaluation of h_FF): a task nobody present can do. Cheap enough to ask of every
+/// task of a robot whenever one is reassigned.
+pub fn relaxed_unsolvable(grounded: &Grounded, state: &State, goal: &Goal) -> bool {
+    let probe = SearchOptions { max_expansions: 0, ..SearchOptions::default() };
+    !goal.holds(state) && grounded.search(state, goal, &probe).outcome == Outcome::Unsolvable
 }
 
 /// How many `help-*` actions `plan` calls.
@@ -103,7 +181,7 @@ pub fn unsolvable_tasks(world: &World, robots: &[String]) -> Result<Vec<Task>, C
     for robot in robots {
         let start = world.with_acting(&init, robot)?;
         for (task, _) in &world.responsibilities(robot)?.tasks {
-            if plan_task(&grounded, &start, &world.goal(task)?).is_none() {
+            if plan_task(&grounded, &start, &world.goal(task)?).is_err() {
                 out.push(task.clone());
             }
         }

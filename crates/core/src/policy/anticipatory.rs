@@ -11,7 +11,7 @@ use crate::anticipatory_cost::Estimator;
 use crate::cost::{plan_seconds, seconds};
 use crate::error::CoreError;
 use crate::focused_sampling::{focused_sampling, Candidate, SamplingOptions};
-use crate::planning::plan_task;
+use crate::planning::{plan_task, Failure};
 use crate::policy::{Decision, Policy, PolicyKind, ScoredCandidate, StepContext};
 use serde::Serialize;
 
@@ -67,7 +67,12 @@ impl Anticipatory {
         candidates: &[Candidate],
     ) -> Result<Vec<ScoredCandidate>, CoreError> {
         let robots = self.objective.robots(&ctx.task.robot, ctx.tasked);
-        let ends: Vec<_> = candidates.iter().map(|c| c.end.clone()).collect();
+        // The next task starts once the world has done what it does between tasks (the
+        // restaurant's diners eat), so that is the state whose future is estimated.
+        let ends = candidates
+            .iter()
+            .map(|c| Ok(ctx.world.between_tasks(&c.end)?.0))
+            .collect::<Result<Vec<_>, CoreError>>()?;
         let values = self.estimator.anticipatory_costs(&ends, &robots)?;
         let task = ctx.grounded.task();
         let scored: Vec<ScoredCandidate> = candidates
@@ -113,10 +118,13 @@ impl Policy for Anticipatory {
 
     /// The decision carries the scored candidates; none after the last task of a sequence,
     /// which is planned myopically.
-    fn decide(&mut self, ctx: &StepContext<'_>) -> Result<Option<Decision>, CoreError> {
-        let Some(base) = plan_task(ctx.grounded, ctx.state, ctx.goal) else { return Ok(None) };
+    fn decide(&mut self, ctx: &StepContext<'_>) -> Result<Result<Decision, Failure>, CoreError> {
+        let base = match plan_task(ctx.grounded, ctx.state, ctx.goal) {
+            Ok(plan) => plan,
+            Err(failure) => return Ok(Err(failure)),
+        };
         if ctx.is_last {
-            return Ok(Some(Decision::of_plan(ctx.grounded, ctx.state, base)));
+            return Ok(Ok(Decision::of_plan(ctx.grounded, ctx.state, base)));
         }
         let mut candidates =
             focused_sampling(ctx.world, ctx.grounded, ctx.state, ctx.goal, &base, &self.sampling);
@@ -124,7 +132,7 @@ impl Policy for Anticipatory {
         let best = choose(&scored);
         scored[best].chosen = true;
         let c = candidates.swap_remove(best);
-        Ok(Some(Decision { plan: c.plan, end: c.end, candidates: scored }))
+        Ok(Ok(Decision { plan: c.plan, end: c.end, candidates: scored }))
     }
 }
 

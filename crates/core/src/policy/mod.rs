@@ -10,6 +10,7 @@ pub mod proactive;
 use crate::anticipatory_cost::Estimator;
 use crate::error::CoreError;
 use crate::focused_sampling::SamplingOptions;
+use crate::planning::Failure;
 use crate::world::task::Task;
 use crate::world::World;
 use courtesy_planner::{Goal, Grounded, Plan, State};
@@ -90,9 +91,9 @@ pub trait Policy {
     /// Which policy this is.
     fn kind(&self) -> PolicyKind;
 
-    /// The plan for the task, or `None` if none was found within the limits; an error if the
-    /// policy could not judge the candidates (e.g. its estimator failed).
-    fn decide(&mut self, ctx: &StepContext<'_>) -> Result<Option<Decision>, CoreError>;
+    /// The plan for the task, or why none was found; an error if the policy could not judge
+    /// the candidates (e.g. its estimator failed).
+    fn decide(&mut self, ctx: &StepContext<'_>) -> Result<Result<Decision, Failure>, CoreError>;
 }
 
 /// The policies the paper compares, in the order they are shown.

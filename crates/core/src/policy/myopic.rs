@@ -1,7 +1,7 @@
 //! The myopic baseline: each task at least cost as the planner finds it.
 
 use crate::error::CoreError;
-use crate::planning::plan_task;
+use crate::planning::{plan_task, Failure};
 use crate::policy::{Decision, Policy, PolicyKind, StepContext};
 
 /// Solves each task at least cost as the planner finds it, with no thought for the future.
@@ -13,7 +13,7 @@ impl Policy for Myopic {
         PolicyKind::Myopic
     }
 
-    fn decide(&mut self, ctx: &StepContext<'_>) -> Result<Option<Decision>, CoreError> {
+    fn decide(&mut self, ctx: &StepContext<'_>) -> Result<Result<Decision, Failure>, CoreError> {
         Ok(plan_task(ctx.grounded, ctx.state, ctx.goal)
             .map(|plan| Decision::of_plan(ctx.grounded, ctx.state, plan)))
     }

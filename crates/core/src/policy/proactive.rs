@@ -118,7 +118,7 @@ impl Proactive {
         if goal.alternatives.is_empty() {
             return None;
         }
-        let plan = plan_with(&self.grounded, start, &goal, &proxy_search_portfolio())?;
+        let plan = plan_with(&self.grounded, start, &goal, &proxy_search_portfolio()).ok()?;
         (plan.cost <= self.options.budget).then_some(plan)
     }
 

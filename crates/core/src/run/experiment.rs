@@ -4,11 +4,13 @@
 //! of them. Files, progress and output formats are the caller's (`courtesy bench`).
 
 use crate::anticipatory_cost::{Estimator, EstimatorKind, Shared};
+use crate::cost::plan_seconds;
 use crate::error::CoreError;
 use crate::focused_sampling::SamplingOptions;
+use crate::planning::{Failure, FAILED_TASK_COST};
 use crate::policy::proactive::{Proactive, ProactiveOptions};
 use crate::policy::{Interlude, PolicyKind};
-use crate::run::sequence::{draw_sequence, run_sequence_with, SequenceResult};
+use crate::run::sequence::{draw_sequence, run_sequence_with, Assignment, SequenceResult};
 use crate::run::statistics::{mean_ci95, median};
 use crate::world::{World, WorldKind};
 use serde::{Deserialize, Serialize};
@@ -111,6 +113,15 @@ impl Setting {
     }
 }
 
+/// `part` as a percentage of `whole`; 0 when the whole is nothing.
+fn percent(part: f64, whole: f64) -> f64 {
+    if whole > 0.0 {
+        part / whole * 100.0
+    } else {
+        0.0
+    }
+}
+
 fn named(robots: &[&str]) -> Vec<String> {
     robots.iter().map(|r| r.to_string()).collect()
 }
@@ -137,6 +148,12 @@ pub struct ArmRecord {
     pub help_calls: usize,
     /// Tasks with no plan.
     pub failed: usize,
+    /// Of those, the ones proven unsolvable (the rest reached the searches' limits).
+    #[serde(default)]
+    pub unsolvable: usize,
+    /// Tasks planned at no cost: their goal held when they arrived.
+    #[serde(default)]
+    pub zero_cost: usize,
     /// Each task's cost, in seconds.
     pub step_costs: Vec<f64>,
     /// Each task's planning time, in milliseconds.
@@ -152,6 +169,8 @@ impl ArmRecord {
             total_cost: r.total_cost,
             help_calls: r.help_calls,
             failed: r.steps.iter().filter(|s| s.failed).count(),
+            unsolvable: r.steps.iter().filter(|s| s.failure == Some(Failure::Unsolvable)).count(),
+            zero_cost: r.steps.iter().filter(|s| !s.failed && s.cost == 0.0).count(),
             step_costs: r.steps.iter().map(|s| s.cost).collect(),
             step_ms: r.steps.iter().map(|s| s.planner_ms).collect(),
             helper_cost: r.interludes.iter().map(|s| s.cost).sum(),
@@ -205,7 +224,8 @@ pub fn run_setting_sequence(
             _ => None,
         };
         let interlude = helper.as_mut().map(|h| h as &mut dyn Interlude);
-        let result = run_sequence_with(&world, present, &tasks, policy.as_mut(), seed, interlude)?;
+        let result =
+            run_sequence_with(&world, present, &tasks, policy.as_mut(), seed, Assignment::Needed, interlude)?;
         runs.insert(arm.name().to_string(), ArmRecord::of(&result));
     }
     Ok(SequenceRecord { seed, runs })
@@ -222,6 +242,14 @@ pub struct ArmSummary {
     pub mean_help_calls: f64,
     /// Tasks with no plan, over all sequences.
     pub failed_tasks: usize,
+    /// Of those, the ones proven unsolvable; the others reached every search's limits.
+    pub unsolvable_tasks: usize,
+    /// Percent of the total cost that is failure charges ([`FAILED_TASK_COST`] per failed task).
+    pub failure_cost_pct: f64,
+    /// Mean total cost per sequence with the failed tasks' charges left out, in seconds.
+    pub mean_cost_without_failures: f64,
+    /// Percent of the tasks that cost nothing (their goal already held).
+    pub zero_cost_tasks_pct: f64,
     /// Mean planning time per task, in milliseconds.
     pub mean_step_ms: f64,
     /// Median planning time per task, in milliseconds.
@@ -259,13 +287,24 @@ pub fn summarise(setting: &Setting, records: &[SequenceRecord]) -> SettingSummar
         let totals: Vec<f64> = rs.iter().map(|r| r.total_cost).collect();
         let (mean, ci) = mean_ci95(&totals);
         let ms: Vec<f64> = rs.iter().flat_map(|r| r.step_ms.iter().copied()).collect();
+        let charge = plan_seconds(FAILED_TASK_COST);
+        let failed: usize = rs.iter().map(|r| r.failed).sum();
+        let tasks: usize = rs.iter().map(|r| r.step_costs.len()).sum();
+        let all_cost: f64 = totals.iter().sum();
         policies.insert(
             arm.name().to_string(),
             ArmSummary {
                 mean_total_cost: mean,
                 ci95: ci,
                 mean_help_calls: per_sequence(&|r| r.help_calls as f64),
-                failed_tasks: rs.iter().map(|r| r.failed).sum(),
+                failed_tasks: failed,
+                unsolvable_tasks: rs.iter().map(|r| r.unsolvable).sum(),
+                failure_cost_pct: percent(failed as f64 * charge, all_cost),
+                mean_cost_without_failures: per_sequence(&|r| r.total_cost - r.failed as f64 * charge),
+                zero_cost_tasks_pct: percent(
+                    rs.iter().map(|r| r.zero_cost).sum::<usize>() as f64,
+                    tasks as f64,
+                ),
                 mean_step_ms: ms.iter().sum::<f64>() / ms.len().max(1) as f64,
                 median_step_ms: median(ms),
                 mean_helper_cost: (arm == Arm::CourteousProactive).then(|| per_sequence(&|r| r.helper_cost)),

@@ -4,7 +4,7 @@
 use crate::cost::plan_seconds;
 use crate::error::CoreError;
 use crate::planning::help_calls;
-use crate::planning::FAILED_TASK_COST;
+use crate::planning::{relaxed_unsolvable, Failure, FAILED_TASK_COST};
 use crate::policy::{Decision, Interlude, Policy, ScoredCandidate, StepContext};
 use crate::world::gen::rng;
 use crate::world::task::Task;
@@ -37,6 +37,21 @@ pub struct StepRecord {
     /// The candidate plans the policy weighed and how it scored them (anticipatory policies).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub candidates: Vec<ScoredCandidate>,
+    /// Why no plan was found (`failed` tasks only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub failure: Option<Failure>,
+    /// The task drawn, when it was replaced because its goal already held
+    /// ([`Assignment::Needed`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub drawn: Option<String>,
+    /// What the world did as the task began ([`World::start_of`]): in the restaurant, food
+    /// thrown out as a `make-*` task starts.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub beforehand: Vec<String>,
+    /// What the world did by itself after the task, before the next one
+    /// ([`World::between_tasks`]): in the restaurant, what the diners ate.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub afterwards: Vec<String>,
 }
 
 /// A whole sequence.
@@ -89,7 +104,8 @@ pub fn draw_sequence(world: &World, robots: &[String], n: usize, seed: u64) -> R
         .collect()
 }
 
-/// Runs a sequence of `tasks_per_robot` tasks per robot present under `policy`.
+/// Runs a sequence of `tasks_per_robot` tasks per robot present under `policy`, drawn as
+/// [`draw_sequence`] draws them and assigned as [`Assignment::Needed`] assigns them.
 pub fn simulate(
     world: &World,
     robots_present: &[String],
@@ -98,10 +114,10 @@ pub fn simulate(
     seed: u64,
 ) -> Result<SequenceResult, CoreError> {
     let tasks = draw_sequence(world, robots_present, tasks_per_robot, seed)?;
-    run_sequence(world, robots_present, &tasks, policy, seed)
+    run_sequence_with(world, robots_present, &tasks, policy, seed, Assignment::Needed, None)
 }
 
-/// Runs the given tasks in order.
+/// Runs the given tasks in order, as given.
 pub fn run_sequence(
     world: &World,
     robots_present: &[String],
@@ -109,16 +125,70 @@ pub fn run_sequence(
     policy: &mut dyn Policy,
     seed: u64,
 ) -> Result<SequenceResult, CoreError> {
-    run_sequence_with(world, robots_present, tasks, policy, seed, None)
+    run_sequence_with(world, robots_present, tasks, policy, seed, Assignment::AsGiven, None)
 }
 
-/// Runs the given tasks in order, letting `interlude` act between them.
+/// How the tasks of a sequence reach their robots.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Assignment {
+    /// Each task as it is given, even one whose goal already holds (it then costs nothing).
+    AsGiven,
+    /// A robot is only asked for what needs doing, as in the lab's restaurant, which offers
+    /// the Cleaner only the items that are dirty: a drawn task whose goal already holds is
+    /// replaced by one drawn from the robot's responsibilities among those whose goal does
+    /// not hold and that relaxed reachability does not prove impossible
+    /// ([`relaxed_unsolvable`]: an idle robot is not handed what nobody present can do).
+    /// Probabilities are renormalised and the number drawn comes from the sequence's seed for
+    /// that step, so every policy in the same state gets the same task. If no task qualifies
+    /// the drawn task stands. A drawn task that needs doing is never replaced, even when it is
+    /// impossible: it fails, as the paper's tasks do. The oracle's expectation is over the
+    /// same distribution ([`crate::anticipatory_cost::oracle::expectation`]).
+    Needed,
+}
+
+/// The task `drawn` becomes when it reaches its robot in `start` (the `number`-th of a
+/// sequence of seed `seed`) under `assignment`.
+pub fn assign(
+    world: &World,
+    start: &State,
+    drawn: &Task,
+    assignment: Assignment,
+    seed: u64,
+    number: usize,
+) -> Result<Task, CoreError> {
+    let holds = |task: &Task| -> Result<bool, CoreError> {
+        Ok(world.goal(task)?.holds(&world.start_of(start, task)?.0))
+    };
+    if assignment == Assignment::AsGiven || !holds(drawn)? {
+        return Ok(drawn.clone());
+    }
+    let responsibilities = world.responsibilities(&drawn.robot)?;
+    let grounded = world.grounded()?;
+    let mut needed = Vec::new();
+    for (task, _) in &responsibilities.tasks {
+        let goal = world.goal(task)?;
+        let (from, _) = world.start_of(start, task)?;
+        if !goal.holds(&from) && !relaxed_unsolvable(&grounded, &from, &goal) {
+            needed.push(task.clone());
+        }
+    }
+    let u = rng(seed, REASSIGN_STREAM + number as u64).random::<f64>();
+    Ok(responsibilities.draw_among(u, |t| needed.contains(t)).unwrap_or(drawn).clone())
+}
+
+/// The random streams of [`assign`]'s draws, one per step from here on (the sequence's own
+/// draws use stream 7).
+const REASSIGN_STREAM: u64 = 1 << 20;
+
+/// Runs the given tasks in order, assigned as `assignment` says, letting `interlude` act
+/// between them.
 pub fn run_sequence_with(
     world: &World,
     robots_present: &[String],
     tasks: &[Task],
     policy: &mut dyn Policy,
     seed: u64,
+    assignment: Assignment,
     mut interlude: Option<&mut dyn Interlude>,
 ) -> Result<SequenceResult, CoreError> {
     let grounded = world.grounded()?;
@@ -128,12 +198,15 @@ pub fn run_sequence_with(
     let mut steps = Vec::with_capacity(tasks.len());
     let mut interludes = Vec::new();
     let frame = Frame { world, grounded: &grounded, present: robots_present, tasked: &tasked };
-    for (i, task) in tasks.iter().enumerate() {
-        let (step, decision) = frame.step(&state, task, policy, i + 1, i + 1 == tasks.len())?;
-        if let Some(d) = decision {
-            state = d.end;
+    for (i, drawn) in tasks.iter().enumerate() {
+        let start = world.with_acting(&state, &drawn.robot)?;
+        let task = assign(world, &start, drawn, assignment, seed, i + 1)?;
+        let mut stepped = frame.step(&state, &task, policy, i + 1, i + 1 == tasks.len())?;
+        if task != *drawn {
+            stepped.record.drawn = Some(drawn.to_string());
         }
-        steps.push(step);
+        state = stepped.next;
+        steps.push(stepped.record);
         if let Some(helper) = interlude.as_deref_mut() {
             if i + 1 < tasks.len() {
                 let start = world.with_acting(&state, helper.robot())?;
@@ -171,8 +244,10 @@ pub struct Frame<'a> {
 }
 
 impl Frame<'_> {
-    /// Plans `task` (the `number`-th, 1-based) from `state` under `policy`: its record, and the
-    /// decision (none if no plan was found: the task then costs [`FAILED_TASK_COST`]).
+    /// Plans `task` (the `number`-th, 1-based) from `state` under `policy`: its record, the
+    /// decision (none if no plan was found: the task then costs [`FAILED_TASK_COST`] and the
+    /// world is left as it was), and where the next task starts once the world has done what it
+    /// does between tasks.
     pub fn step(
         &self,
         state: &State,
@@ -180,8 +255,8 @@ impl Frame<'_> {
         policy: &mut dyn Policy,
         number: usize,
         is_last: bool,
-    ) -> Result<(StepRecord, Option<Decision>), CoreError> {
-        let start = self.world.with_acting(state, &task.robot)?;
+    ) -> Result<Stepped, CoreError> {
+        let (start, beforehand) = self.world.start_of(&self.world.with_acting(state, &task.robot)?, task)?;
         let goal = self.world.goal(task)?;
         let ctx = StepContext {
             world: self.world,
@@ -194,25 +269,47 @@ impl Frame<'_> {
             is_last,
         };
         let clock = Instant::now();
-        let decision = policy.decide(&ctx)?;
+        let decided = policy.decide(&ctx)?;
         let planner_ms = clock.elapsed().as_secs_f64() * 1e3;
         let label = task.to_string();
-        let step = match &decision {
-            Some(d) => record(self.grounded, number, &task.robot, label, d, planner_ms),
-            None => StepRecord {
-                step: number,
-                robot: task.robot.clone(),
-                task: label,
-                cost: plan_seconds(FAILED_TASK_COST),
-                help_calls: 0,
-                failed: true,
-                plan: Vec::new(),
-                planner_ms,
-                candidates: Vec::new(),
-            },
+        let (mut record, decision) = match decided {
+            Ok(d) => (record(self.grounded, number, &task.robot, label, &d, planner_ms), Some(d)),
+            Err(failure) => (
+                StepRecord {
+                    step: number,
+                    robot: task.robot.clone(),
+                    task: label,
+                    cost: plan_seconds(FAILED_TASK_COST),
+                    help_calls: 0,
+                    failed: true,
+                    plan: Vec::new(),
+                    planner_ms,
+                    candidates: Vec::new(),
+                    failure: Some(failure),
+                    drawn: None,
+                    beforehand: Vec::new(),
+                    afterwards: Vec::new(),
+                },
+                None,
+            ),
         };
-        Ok((step, decision))
+        let left = decision.as_ref().map_or(&start, |d| &d.end);
+        let (next, afterwards) = self.world.between_tasks(left)?;
+        record.beforehand = beforehand;
+        record.afterwards = afterwards;
+        Ok(Stepped { record, decision, next })
     }
+}
+
+/// One task planned: see [`Frame::step`].
+#[derive(Debug, Clone)]
+pub struct Stepped {
+    /// What is reported of it.
+    pub record: StepRecord,
+    /// The chosen plan, its end and candidates; none if no plan was found.
+    pub decision: Option<Decision>,
+    /// The state the next task starts from.
+    pub next: State,
 }
 
 fn record(
@@ -235,5 +332,9 @@ fn record(
         plan,
         planner_ms,
         candidates: d.candidates.clone(),
+        failure: None,
+        drawn: None,
+        beforehand: Vec::new(),
+        afterwards: Vec::new(),
     }
 }

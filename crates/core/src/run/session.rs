@@ -173,23 +173,21 @@ impl Session {
         let t = &mut self.tracks[track];
         let state = t.states.last().expect("a track has a state").clone();
         let number = t.states.len();
-        let (record, decision) = frame.step(&state, task, t.policy.as_mut(), number, false)?;
+        let stepped = frame.step(&state, task, t.policy.as_mut(), number, false)?;
         let g = self.grounded.task();
-        let mut trajectory = vec![self.world.describe(&frame.world.with_acting(&state, &task.robot)?)?];
-        let end = match &decision {
-            Some(d) => {
-                let mut s = frame.world.with_acting(&state, &task.robot)?;
-                for &op in &d.plan.ops {
-                    s = g.operators[op as usize].apply(&s);
-                    trajectory.push(self.world.describe(&s)?);
-                }
-                d.end.clone()
+        let (first, _) = self.world.start_of(&self.world.with_acting(&state, &task.robot)?, task)?;
+        let mut trajectory = vec![self.world.describe(&first)?];
+        if let Some(d) = &stepped.decision {
+            let mut s = first.clone();
+            for &op in &d.plan.ops {
+                s = g.operators[op as usize].apply(&s);
+                trajectory.push(self.world.describe(&s)?);
             }
-            None => state,
-        };
+        }
+        let record = stepped.record;
         let candidate_ends =
             record.candidates.iter().map(|c| self.world.describe(&c.end)).collect::<Result<Vec<_>, _>>()?;
-        t.states.push(end);
+        t.states.push(stepped.next);
         Ok(StepView { policy: t.policy.kind(), record, trajectory, candidate_ends })
     }
 
@@ -232,8 +230,12 @@ mod tests {
         for (i, v) in views.iter().enumerate() {
             assert!(!v.record.failed);
             assert_eq!(v.trajectory.len(), v.record.plan.len() + 1);
+            // Nothing was served, so nothing is eaten: the world is where the plan left it, the
+            // oats kept for the Server to serve.
+            assert!(v.record.afterwards.is_empty(), "{:?}", v.record.afterwards);
             let end: Vec<String> =
                 v.trajectory.last().unwrap().iter().filter(|f| !f.starts_with("(acting")).cloned().collect();
+            assert!(end.iter().any(|f| f.starts_with("(cooked")), "{end:?}");
             assert_eq!(
                 end,
                 s.facts(i).unwrap().into_iter().filter(|f| !f.starts_with("(acting")).collect::<Vec<_>>()

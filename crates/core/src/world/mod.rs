@@ -363,6 +363,28 @@ impl World {
         Ok(s)
     }
 
+    /// What the world does by itself after a task, from the state the task left: the state
+    /// the next task starts from, and one line per change for people. In the restaurant the
+    /// diners eat what was served ([`restaurant::diners_eat`]); the home keeps still. A pure
+    /// function of the state, so every policy, the estimators and the exported problems see the
+    /// same next start.
+    pub fn between_tasks(&self, state: &State) -> Result<(State, Vec<String>), CoreError> {
+        match self.kind {
+            WorldKind::Restaurant => Ok(restaurant::diners_eat(self, &*self.grounded()?, state)),
+            WorldKind::Home => Ok((state.clone(), Vec::new())),
+        }
+    }
+
+    /// What `task` starts from in `state`, and one line per change: in the restaurant a
+    /// `make-*` task throws out food made earlier and not served
+    /// ([`restaurant::fresh_order`]); otherwise the state as it is.
+    pub fn start_of(&self, state: &State, task: &Task) -> Result<(State, Vec<String>), CoreError> {
+        match self.kind {
+            WorldKind::Restaurant => Ok(restaurant::fresh_order(self, &*self.grounded()?, state, task)),
+            WorldKind::Home => Ok((state.clone(), Vec::new())),
+        }
+    }
+
     /// The goal of `task` as PDDL.
     pub fn goal_text(&self, task: &Task) -> String {
         match self.kind {
@@ -386,6 +408,10 @@ impl World {
     /// A PDDL problem for `task` from `state`, which Fast Downward and VAL accept with the
     /// domain of [`WorldKind::domain_text`].
     pub fn problem_text(&self, state: &State, task: &Task) -> Result<String, CoreError> {
+        // The task starts where the world puts it ([`World::start_of`]), so any planner given
+        // this problem meets the task Courtesy plans.
+        let (state, _) = self.start_of(state, task)?;
+        let state = &state;
         let mut out = String::new();
         let name = format!("{}-{}-{}", self.kind.name(), self.seed, task.to_string().replace(' ', "-"));
         let _ = writeln!(out, "(define (problem {name})");

@@ -6,6 +6,7 @@ use crate::world::gen::{interior_points, metres, pick, rng, take, wall_slots};
 use crate::world::layout::{Door, Fixture, Layout, Point, Room};
 use crate::world::task::{Responsibilities, Task};
 use crate::world::{Object, Robot, World, WorldKind};
+use courtesy_planner::{FactId, Grounded, State};
 use rand::Rng;
 
 /// Kitchen fixtures placed along the kitchen walls: (name, high).
@@ -113,8 +114,10 @@ pub fn generate(seed: u64) -> World {
     let bowls = add("bowl", r.random_range(3..=4), "bowl");
     let mugs = add("mug", r.random_range(2..=3), "mug");
     let mut boxes: Vec<(String, &str)> = Vec::new();
+    // A box holds one serving and every make-* task pours at least one, so the foods the
+    // tasks use come in two or three boxes (the Server restocks them all at once).
     for (food, _) in FOODS {
-        let n = if food == "pasta" || food == "oats" { r.random_range(1..=2) } else { 1 };
+        let n = if food == "milk" { 1 } else { r.random_range(2..=3) };
         for name in add("box", n, &format!("{food}-box")) {
             boxes.push((name, food));
         }
@@ -273,4 +276,70 @@ pub fn goal(world: &World, task: &Task) -> String {
         other => unreachable!("restaurant task `{other}` has no goal"),
     };
     format!("(and {body} (hand-free {}))", task.robot)
+}
+
+/// What the restaurant does after each task, with no robot acting: the diners eat what was
+/// served. Every dish on a dining table that holds food is emptied and left dirty there, until
+/// someone clears the table. So a `serve-*` task is real work each time it is drawn. (The lab's
+/// own restaurant carries only places and dirty/empty flags from one task to the next.)
+///
+/// Returns the state the next task starts from and, for people, one line per dish eaten from.
+pub(crate) fn diners_eat(world: &World, g: &Grounded, state: &State) -> (State, Vec<String>) {
+    let on_a_table = |item: &str| {
+        world
+            .layout
+            .fixtures
+            .iter()
+            .filter(|f| f.class == "dining-table")
+            .any(|f| g.fact(&format!("(at {item} {})", f.name)).is_some_and(|id| state.has(id)))
+    };
+    empty_out(world, g, state, &on_a_table, "eaten")
+}
+
+/// What a `make-*` task starts with: food made earlier and not served has not kept, and is
+/// thrown out (its pan, bowl or mug emptied and dirty where it stands). Food made keeps until
+/// then, so the Server can serve what the Cook made (and the Cook's courtesy is to leave it
+/// where the Server reaches it, the paper's Fig. 5), while every `make-*` is real work.
+pub(crate) fn fresh_order(world: &World, g: &Grounded, state: &State, task: &Task) -> (State, Vec<String>) {
+    if !task.id.starts_with("make-") {
+        return (state.clone(), Vec::new());
+    }
+    empty_out(world, g, state, &|_| true, "thrown out")
+}
+
+/// `state` with every item that `which` picks and that holds food emptied and dirty; a line
+/// for each, saying the food was `what`.
+fn empty_out(
+    world: &World,
+    g: &Grounded,
+    state: &State,
+    which: &dyn Fn(&str) -> bool,
+    what: &str,
+) -> (State, Vec<String>) {
+    let mut next = state.clone();
+    let mut lines = Vec::new();
+    for item in world.objects.iter().filter(|o| o.class != "box") {
+        let held: Vec<(&str, FactId)> = FOOD_NAMES
+            .iter()
+            .filter_map(|f| g.fact(&format!("(contains {} {f})", item.name)).map(|id| (*f, id)))
+            .filter(|(_, id)| state.has(*id))
+            .collect();
+        if held.is_empty() || !which(&item.name) {
+            continue;
+        }
+        for (_, id) in &held {
+            next.remove(*id);
+        }
+        if let Some(id) = g.fact(&format!("(cooked {})", item.name)) {
+            next.remove(id);
+        }
+        // Every item that can hold food can also be dirty: cooking dirties a pan, and a dish
+        // taken from a dining table is dirty (the domain's `pick`), so the fact is grounded.
+        if let Some(id) = g.fact(&format!("(dirty {})", item.name)) {
+            next.insert(id);
+        }
+        let foods: Vec<&str> = held.iter().map(|(f, _)| *f).collect();
+        lines.push(format!("{}: {} {what}, now empty and dirty", item.name, foods.join(" and ")));
+    }
+    (next, lines)
 }

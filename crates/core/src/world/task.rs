@@ -60,6 +60,21 @@ impl Responsibilities {
         ids
     }
 
+    /// Draws a task with `u` uniform in [0, 1) among those `keep` keeps, their probabilities
+    /// renormalised; none if it keeps none.
+    pub fn draw_among(&self, u: f64, keep: impl Fn(&Task) -> bool) -> Option<&Task> {
+        let kept: Vec<&(Task, f64)> = self.tasks.iter().filter(|(t, _)| keep(t)).collect();
+        let total: f64 = kept.iter().map(|(_, p)| p).sum();
+        let mut acc = 0.0;
+        for (t, p) in &kept {
+            acc += p / total;
+            if u < acc {
+                return Some(t);
+            }
+        }
+        kept.last().map(|(t, _)| t)
+    }
+
     /// Draws a task with `u` uniform in [0, 1).
     pub fn draw(&self, u: f64) -> &Task {
         let mut acc = 0.0;
@@ -88,5 +103,11 @@ mod tests {
         assert_eq!(r.draw(0.6).to_string(), "b x");
         assert_eq!(r.draw(0.99).to_string(), "b y");
         assert_eq!(r.ids(), vec!["a", "b"]);
+        // Among the b tasks, each is half of what is kept.
+        let is_b = |t: &Task| t.id == "b";
+        assert_eq!(r.draw_among(0.4, is_b).unwrap().to_string(), "b x");
+        assert_eq!(r.draw_among(0.6, is_b).unwrap().to_string(), "b y");
+        assert_eq!(r.draw_among(0.6, |t| t.id == "a").unwrap().to_string(), "a");
+        assert!(r.draw_among(0.1, |_| false).is_none());
     }
 }
