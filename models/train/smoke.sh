@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The trainer's smoke run, so that it cannot rot: a dozen labelled states of the home, one epoch,
 # and the exported model checked the way the planner runs it (`courtesy model`: tract loads it,
-# checks its metadata, and matches PyTorch's outputs on its parity fixture within 1e-4).
+# checks its metadata, and matches PyTorch's outputs on its parity fixture within 1e-4 + 1e-5 of the value).
 #
 #   bash models/train/smoke.sh [path/to/courtesy]     (default: target/debug/courtesy)
 set -euo pipefail

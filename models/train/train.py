@@ -6,7 +6,7 @@ reads `data/<world>-<robot>.safetensors` and any `data/<world>-<robot>-*.safeten
 runs of `courtesy datagen`, with other seeds) for every robot of the world, trains each robot's model on that robot's data only, and writes
 `<out>/<robot>.onnx`, `<out>/<robot>.json` (metadata: schema version, data size, seeds,
 validation and test MAE against the oracle, training time) and `<out>/<robot>.parity.json`
-(a few test graphs with PyTorch's outputs, which the Rust side must reproduce within 1e-4).
+(a few test graphs with PyTorch's outputs, which the Rust side must reproduce within 1e-4 + 1e-5 of the value).
 
 The model: four GIN layers h' = W((1 + eps) h + A h) + b of widths 256, 128, 32, 8, each followed
 by batch norm over the real nodes and a leaky ReLU; mean- and sum-pooling concatenated; a linear

@@ -5,15 +5,14 @@
 //! same batch, for a side-by-side figure).
 
 use crate::load::Failure;
-use courtesy_core::anticipatory_cost::learned::{model_path, shipped_model, RobotModel};
+use courtesy_core::anticipatory_cost::learned::{
+    model_path, shipped_model, within_parity, RobotModel, PARITY_ABSOLUTE, PARITY_RELATIVE,
+};
 use courtesy_core::anticipatory_cost::scene_graph::FeatureSchema;
 use courtesy_core::WorldKind;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-
-/// Largest |tract − PyTorch| accepted on the parity fixture.
-pub const PARITY_TOLERANCE: f32 = 1e-4;
 
 /// Arguments of `model`.
 #[derive(clap::Args, Debug)]
@@ -131,11 +130,12 @@ pub fn run(args: &ModelArgs) -> Result<(String, i32), Failure> {
     let worst = got.iter().zip(&fixture.value).map(|(a, e)| (a - e).abs()).fold(0.0f32, f32::max);
     let _ = writeln!(
         out,
-        "parity ({}): {b} graphs of up to {n} nodes, max |tract - PyTorch| = {worst:.2e} (tolerance {PARITY_TOLERANCE:.0e})",
+        "parity ({}): {b} graphs of up to {n} nodes, max |tract - PyTorch| = {worst:.2e} (tolerance {PARITY_ABSOLUTE:.0e} + {PARITY_RELATIVE:.0e} x |PyTorch|)",
         parity.display()
     );
-    // f32::max passes over NaN, so a model that answers NaN is caught here, not by `worst`.
-    if got.iter().any(|v| !v.is_finite()) || worst > PARITY_TOLERANCE {
+    // f32::max passes over NaN, so a model that answers NaN is caught by `within_parity`, not by `worst`.
+    if got.len() != fixture.value.len() || !got.iter().zip(&fixture.value).all(|(g, w)| within_parity(*g, *w))
+    {
         return Err(Failure::input(format!(
             "{out}parity failed: tract's outputs {got:?} differ from PyTorch's {:?}",
             fixture.value

@@ -464,7 +464,10 @@ fn model_checks_parity_and_refuses_foreign_or_corrupt_files() {
     let (code, stdout, stderr) =
         run(&["model", "--world", "home", "--robot", "living", &model_file("home", "living.onnx")]);
     assert_eq!(code, 0, "{stdout}{stderr}");
-    assert!(stdout.contains("max |tract - PyTorch|") && stdout.contains("tolerance 1e-4"), "{stdout}");
+    assert!(
+        stdout.contains("max |tract - PyTorch|") && stdout.contains("tolerance 1e-4 + 1e-5 x |PyTorch|"),
+        "{stdout}"
+    );
     // Another robot's model, another robot's fixture, a file that is not ONNX.
     let (code, _, stderr) =
         run(&["model", "--world", "home", "--robot", "kitchen", &model_file("home", "living.onnx")]);

@@ -3,7 +3,7 @@
 //! and, under `wasm-pack test --headless --chrome crates/core`, in the browser. Only this tells
 //! an export whose operators mean the same in both runtimes from one that merely loads.
 
-use courtesy_core::anticipatory_cost::learned::{shipped_model, RobotModel};
+use courtesy_core::anticipatory_cost::learned::{shipped_model, within_parity, RobotModel};
 use courtesy_core::WorldKind;
 
 #[cfg(target_arch = "wasm32")]
@@ -42,7 +42,7 @@ fn tract_reproduces_pytorch_on_the_fixture_graphs() {
         let want = floats(&fixture, "value");
         assert_eq!(got.len(), want.len());
         for (g, w) in got.iter().zip(&want) {
-            assert!((g - w).abs() <= 1e-4, "{robot}: tract {g}, PyTorch {w}");
+            assert!(within_parity(*g, *w), "{robot}: tract {g}, PyTorch {w}");
         }
     }
 }

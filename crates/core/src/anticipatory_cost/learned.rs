@@ -18,6 +18,19 @@ use tract_onnx::prelude::*;
 
 type Plan = std::sync::Arc<TypedSimplePlan>;
 
+/// How far tract's output may lie from PyTorch's on a parity fixture: 1e-4 s plus 1e-5 of the
+/// value. Both run f32 but sum in different orders, so the gap grows with the value (one ULP of
+/// f32 is ~1.5e-5 at 150 s); an absolute bound alone fails a correct model with large outputs.
+pub const PARITY_ABSOLUTE: f32 = 1e-4;
+/// See [`PARITY_ABSOLUTE`].
+pub const PARITY_RELATIVE: f32 = 1e-5;
+
+/// Whether tract's `got` agrees with PyTorch's `want` within the parity tolerance; a value that is
+/// not finite never does.
+pub fn within_parity(got: f32, want: f32) -> bool {
+    got.is_finite() && (got - want).abs() <= PARITY_ABSOLUTE + PARITY_RELATIVE * want.abs()
+}
+
 /// The models built into this program, by (world, robot): all of `models/` with the
 /// `shipped-models` feature (the default), none without it (the web app fetches its world's
 /// models instead of carrying both worlds' in its wasm module).
@@ -223,5 +236,21 @@ impl Estimator for LearnedEstimator {
         }
         // The models answer in seconds; estimators speak in plan-cost units.
         Ok((0..b).map(|i| per_robot.iter().map(|v| tenths(f64::from(v[i]))).collect()).collect())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::within_parity;
+
+    #[test]
+    fn parity_scales_with_the_value_and_refuses_what_is_not_finite() {
+        // CI's smoke model: 9 ULP apart at 149 s.
+        assert!(within_parity(149.06865, 149.0686));
+        assert!(!within_parity(149.1, 149.0686));
+        assert!(within_parity(0.00005, 0.0));
+        assert!(!within_parity(0.0002, 0.0));
+        assert!(!within_parity(f32::NAN, 1.0));
+        assert!(!within_parity(f32::INFINITY, f32::INFINITY));
     }
 }
