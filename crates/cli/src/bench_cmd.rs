@@ -8,6 +8,7 @@ use crate::paper::paper_row;
 use crate::plot::{line_chart, Series};
 use crate::progress::{duration, Progress};
 use crate::results_file::{Header, ResultsFile};
+use courtesy_core::run::experiment::ArmSummary;
 use courtesy_core::run::experiment::{
     run_setting_sequence, summarise, Arm, ExperimentOptions, SequenceRecord, Setting, SettingSummary,
 };
@@ -385,45 +386,37 @@ fn table(report: &Report, args: &BenchArgs) -> String {
                 paper_pct.map(|p| format!("   paper: {p}%")).unwrap_or_default()
             );
         }
-        let ms: Vec<String> = c
-            .setting
-            .arms
-            .iter()
-            .map(|r| {
-                format!(
-                    "{} {:.0}/{:.1}",
-                    r.name(),
-                    c.summary.policies[r.name()].mean_step_ms,
-                    c.summary.policies[r.name()].median_step_ms
-                )
-            })
-            .collect();
-        let _ = writeln!(out, "  step time ms (mean/median): {}", ms.join(", "));
-        let failures: Vec<String> = c
-            .setting
-            .arms
-            .iter()
-            .map(|r| {
-                let p = &c.summary.policies[r.name()];
-                format!(
-                    "{} {} ({} unsolvable, {} at limits; {:.0}% of cost; {:.1} s without)",
-                    r.name(),
-                    p.failed_tasks,
-                    p.unsolvable_tasks,
-                    p.failed_tasks - p.unsolvable_tasks,
-                    p.failure_cost_pct,
-                    p.mean_cost_without_failures
-                )
-            })
-            .collect();
-        let _ = writeln!(out, "  failed tasks: {}", failures.join(", "));
-        let zero: Vec<String> = c
-            .setting
-            .arms
-            .iter()
-            .map(|r| format!("{} {:.1}%", r.name(), c.summary.policies[r.name()].zero_cost_tasks_pct))
-            .collect();
-        let _ = writeln!(out, "  tasks at no cost (goal already held): {}", zero.join(", "));
+        // One line per measure, each policy's figure in the order of the arms.
+        let per_arm = |figure: &dyn Fn(&ArmSummary) -> String| -> String {
+            let each = c
+                .setting
+                .arms
+                .iter()
+                .map(|r| format!("{} {}", r.name(), figure(&c.summary.policies[r.name()])));
+            each.collect::<Vec<_>>().join(", ")
+        };
+        let _ = writeln!(
+            out,
+            "  step time ms (mean/median): {}",
+            per_arm(&|p| format!("{:.0}/{:.1}", p.mean_step_ms, p.median_step_ms))
+        );
+        let _ = writeln!(
+            out,
+            "  failed tasks: {}",
+            per_arm(&|p| format!(
+                "{} ({} unsolvable, {} at limits; {:.0}% of cost; {:.1} s without)",
+                p.failed_tasks,
+                p.unsolvable_tasks,
+                p.failed_tasks - p.unsolvable_tasks,
+                p.failure_cost_pct,
+                p.mean_cost_without_failures
+            ))
+        );
+        let _ = writeln!(
+            out,
+            "  tasks at no cost (goal already held): {}",
+            per_arm(&|p| format!("{:.1}%", p.zero_cost_tasks_pct))
+        );
     }
     let _ = writeln!(out, "\nwall time {} ; results in {}", duration(report.wall_s), args.out.display());
     out

@@ -298,12 +298,39 @@ fn bench_writes_the_documented_json_csv_and_plot_and_resumes() {
     assert_eq!(config["sequences"], 2);
     for policy in ["myopic", "selfish", "courteous"] {
         let p = &config["policies"][policy];
-        for field in ["mean_total_cost", "ci95", "mean_help_calls"] {
+        for field in [
+            "mean_total_cost",
+            "ci95",
+            "mean_help_calls",
+            "failed_tasks",
+            "unsolvable_tasks",
+            "failure_cost_pct",
+            "mean_cost_without_failures",
+            "zero_cost_tasks_pct",
+        ] {
             assert!(p[field].is_number(), "{policy}.{field} missing: {p}");
         }
+        let without = p["mean_cost_without_failures"].as_f64().unwrap();
+        assert!(without <= p["mean_total_cost"].as_f64().unwrap() + 1e-9, "{p}");
+    }
+    // Failures and free tasks are reported for every policy of the row.
+    for line in ["  failed tasks: myopic ", "  tasks at no cost (goal already held): myopic "] {
+        let found =
+            stdout.lines().find(|l| l.starts_with(line)).unwrap_or_else(|| panic!("no `{line}`:\n{stdout}"));
+        assert!(found.contains("selfish ") && found.contains("courteous "), "{found}");
     }
     let csv = std::fs::read_to_string(out.join("restaurant.csv")).unwrap();
     assert_eq!(csv.lines().count(), 4, "{csv}");
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    for column in [
+        "failed_tasks",
+        "unsolvable_tasks",
+        "failure_cost_pct",
+        "mean_cost_without_failures",
+        "zero_cost_tasks_pct",
+    ] {
+        assert!(header.contains(&column), "no CSV column {column}: {header:?}");
+    }
     let svg = std::fs::read_to_string(out.join("restaurant-cook+cleaner.svg")).unwrap();
     assert_eq!(svg.matches("<polyline").count(), 3);
     // Run again: every sequence is already on disk, nothing is planned, the figures are the same.

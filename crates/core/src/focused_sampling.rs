@@ -2,8 +2,9 @@
 //! the future — where the objects the plan touches end up, and in what state.
 //!
 //! From the base (myopic) plan we collect the objects it moves or changes; for each we propose
-//! other placements (nearest fixtures first) and, where the world has such states, the cleaned
-//! or refilled variant; each proposal augments the task's goal ("and the pan on the counter"),
+//! other placements — in the home first every fixture some robot's goal names for it (the bin
+//! for trash, the fridge for food), then the fixtures nearest to where the plan leaves it — and,
+//! where the world has such states, the cleaned or refilled variant; each proposal augments the task's goal ("and the pan on the counter"),
 //! and the proxy task is solved on the same grounded task. Plans that miss the original goal or
 //! call for more help than the base plan are rejected; candidates are deduplicated by terminal
 //! state.
@@ -21,7 +22,8 @@ pub struct SamplingOptions {
     /// Most proxies proposed per step (those the base plan already satisfies, or that
     /// contradict the goal, are proposed but not solved).
     pub max_proxies: usize,
-    /// Placements proposed per object: the fixtures nearest to where the base plan leaves it.
+    /// Placements proposed per object: the fixtures nearest to where the base plan leaves it
+    /// (besides, in the home, every fixture a goal names for it).
     pub placements_per_object: usize,
     /// Wall-clock budget for solving proxies; proxies not reached are skipped. None by default:
     /// a clock makes the candidates depend on the machine's speed, and every proxy search is
@@ -77,9 +79,11 @@ pub fn focused_sampling(
     }];
     let clock = Instant::now();
     let portfolio = proxy_search_portfolio();
-    for proxy in proxies(world, grounded, start, base, &base_end, options.placements_per_object)
-        .into_iter()
-        .take(options.max_proxies)
+    let destinations = goal_destinations(world);
+    for proxy in
+        proxies(world, grounded, start, base, &base_end, options.placements_per_object, &destinations)
+            .into_iter()
+            .take(options.max_proxies)
     {
         if options.time_budget.is_some_and(|b| clock.elapsed() > b) {
             break;
@@ -134,22 +138,63 @@ fn proxies(
     base: &Plan,
     end: &State,
     placements_per_object: usize,
+    destinations: &HashSet<FactId>,
 ) -> Vec<Proxy> {
-    let per_object = touched_objects(world, grounded, start, base, end)
+    let per_object: Vec<Vec<Proxy>> = touched_objects(world, grounded, start, base, end)
         .into_iter()
-        .map(|object| object_proposals(world, grounded, object, end, placements_per_object))
+        .map(|object| object_proposals(world, grounded, object, end, placements_per_object, destinations))
         .collect();
-    interleave(per_object)
+    let joint = all_where_goals_want(&per_object, destinations);
+    joint.into_iter().chain(interleave(per_object)).collect()
+}
+
+/// One proposal that leaves every touched object at the nearest fixture a goal names for it:
+/// a task that clears a surface of several things can put each where it belongs, which
+/// single-literal proposals (one object moved, the rest as the base plan leaves them) never
+/// reach. None when fewer than two objects have such a fixture.
+fn all_where_goals_want(per_object: &[Vec<Proxy>], destinations: &HashSet<FactId>) -> Option<Proxy> {
+    let nearest: Vec<&Proxy> = per_object
+        .iter()
+        .filter_map(|list| {
+            list.iter().find(|p| p.literals.pos.first().is_some_and(|id| destinations.contains(id)))
+        })
+        .collect();
+    (nearest.len() >= 2).then(|| Proxy {
+        names: nearest.iter().flat_map(|p| p.names.iter().cloned()).collect(),
+        literals: Conjunction {
+            pos: nearest.iter().flat_map(|p| p.literals.pos.iter().copied()).collect(),
+            neg: Vec::new(),
+        },
+    })
+}
+
+/// The placements some robot's goal asks for, `(at object fixture)`, over every task of every
+/// robot's responsibilities — in the home, where goals name where things belong and a robot
+/// that leaves an object there saves another the walk. The restaurant's goals name the dining
+/// tables and the stove, which only their own tasks fill; its proposals stay the nearest
+/// fixtures (issue 16 widens them).
+pub(crate) fn goal_destinations(world: &World) -> HashSet<FactId> {
+    if world.kind != WorldKind::Home {
+        return HashSet::new();
+    }
+    let tasks = world.responsibilities.iter().flat_map(|r| r.tasks.iter().map(|(t, _)| t));
+    // A generated goal always parses; one that does not names nothing.
+    tasks
+        .filter_map(|t| world.goal(t).ok())
+        .flat_map(|g| g.alternatives.into_iter().flat_map(|c| c.pos))
+        .collect()
 }
 
 /// What could be different about `object` in `state`: its cleaned or refilled variant, then
-/// up to `placements` other fixtures, nearest to where it is first.
+/// every other fixture in `destinations` (nearest first), then up to `placements` further
+/// fixtures, nearest to where it is first.
 pub(crate) fn object_proposals(
     world: &World,
     grounded: &Grounded,
     object: &str,
     state: &State,
     placements: usize,
+    destinations: &HashSet<FactId>,
 ) -> Vec<Proxy> {
     let fact = |text: String| grounded.fact(&text).map(|id| (text, id));
     let mut mine = Vec::new();
@@ -168,12 +213,18 @@ pub(crate) fn object_proposals(
     if let Some(here) = here {
         let mut others: Vec<usize> = (0..world.layout.fixtures.len()).filter(|&j| j != here).collect();
         others.sort_by_key(|&j| (world.travel[here][j], j));
-        let moves = others
+        let moves: Vec<(String, FactId)> = others
             .into_iter()
             .filter_map(|j| fact(format!("(at {object} {})", world.layout.fixtures[j].name)))
-            .take(placements)
-            .map(|(name, id)| literal(name, id, true));
-        mine.extend(moves);
+            .collect();
+        let (named, rest): (Vec<_>, Vec<_>) =
+            moves.into_iter().partition(|(_, id)| destinations.contains(id));
+        mine.extend(
+            named
+                .into_iter()
+                .chain(rest.into_iter().take(placements))
+                .map(|(name, id)| literal(name, id, true)),
+        );
     }
     mine
 }

@@ -10,7 +10,7 @@
 
 use crate::anticipatory_cost::Estimator;
 use crate::error::CoreError;
-use crate::focused_sampling::{object_proposals, Proxy};
+use crate::focused_sampling::{goal_destinations, object_proposals, Proxy};
 use crate::planning::{plan_with, proxy_search_portfolio};
 use crate::policy::{Decision, Interlude};
 use crate::world::gen::rng;
@@ -97,6 +97,7 @@ impl Proactive {
 
     /// Every single-literal proposal for every object in `state`.
     fn proposals(&self, state: &State) -> Vec<Proxy> {
+        let destinations = goal_destinations(&self.world);
         self.world
             .objects
             .iter()
@@ -107,6 +108,7 @@ impl Proactive {
                     &o.name,
                     state,
                     self.options.placements_per_object,
+                    &destinations,
                 )
             })
             .collect()

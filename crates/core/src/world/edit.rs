@@ -124,7 +124,9 @@ pub fn states_of(kind: WorldKind, class: &str) -> Vec<String> {
 fn required_fixtures(kind: WorldKind) -> &'static [&'static str] {
     match kind {
         WorldKind::Restaurant => &["stove", "sink", "pantry", "cart"],
-        WorldKind::Home => &["counter", "fridge", "shelf", "bin", "sofa", "desk", "drawer", "dining-table"],
+        WorldKind::Home => {
+            &["counter", "fridge", "shelf", "bin", "sofa", "coffee-table", "desk", "drawer", "dining-table"]
+        }
     }
 }
 
@@ -500,7 +502,7 @@ fn rebuild(world: &World, parts: Parts) -> Result<World, String> {
             let statics = restaurant::statics(&layout, &robots, &box_of);
             (robots, statics, restaurant::responsibilities(&layout))
         }
-        WorldKind::Home => (home::robots(&layout), home::statics(&layout), world.responsibilities.clone()),
+        WorldKind::Home => (home::robots(&layout), home::statics(&layout), home::responsibilities(&objects)),
     };
     for f in init.iter().filter(|f| f.predicate == "robot-at") {
         let robot = robots.iter().find(|r| r.id == f.args[0]).expect("robots keep their ids");
@@ -648,6 +650,28 @@ mod tests {
         let fewer = apply(&more, &Edit::RemoveObject { object: added.name.clone() }).unwrap();
         assert!(!fewer.statics.iter().any(|f| f.args.contains(&added.name)));
         assert_eq!(fewer.objects, w.objects);
+    }
+
+    #[test]
+    fn a_home_task_about_one_object_follows_the_objects_there_are() {
+        let w = World::generate(WorldKind::Home, 0);
+        let files = |w: &World| -> Vec<String> {
+            let living = w.responsibilities("living").unwrap();
+            living.tasks.iter().filter(|(t, _)| t.id == "file").map(|(t, _)| t.to_string()).collect()
+        };
+        let stationery: Vec<String> =
+            w.objects.iter().filter(|o| o.class == "stationery").map(|o| o.name.clone()).collect();
+        assert_eq!(files(&w).len(), stationery.len());
+        let more = apply(&w, &edit("addo:stationery:desk")).unwrap();
+        assert_eq!(files(&more).len(), stationery.len() + 1);
+        // With none left, `file` is no longer a task, and the rest still sum to 1.
+        let none = stationery
+            .iter()
+            .fold(w.clone(), |w, o| apply(&w, &Edit::RemoveObject { object: o.clone() }).unwrap());
+        assert!(files(&none).is_empty());
+        let living = none.responsibilities("living").unwrap();
+        assert!((living.tasks.iter().map(|(_, p)| p).sum::<f64>() - 1.0).abs() < 1e-9);
+        assert!(none.task("living", "file", &[stationery[0].clone()]).is_err());
     }
 
     #[test]

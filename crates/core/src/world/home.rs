@@ -1,5 +1,13 @@
-//! The home: a kitchen, a living room and one to three other rooms, and two organisers with the
-//! same capabilities and different responsibilities (see `domains/home/domain.pddl`).
+//! The home: a kitchen, a living room and two or three other rooms, large enough that walking
+//! costs more than handling things, and two organisers with the same capabilities and different
+//! responsibilities (see `domains/home/domain.pddl` and `domains/README.md`).
+//!
+//! The tasks are of three kinds, as in ALFRED-style rearrangement: put one named object where it
+//! belongs (`put-away apple`), clear a surface with the destination left free (`clear-sofa`), and
+//! set something up from whatever objects are at hand (`prepare-breakfast`). A free destination
+//! is where courtesy shows: the living-room robot clearing the sofa may leave the wrapper on the
+//! armchair beside it, or carry it to the kitchen's bin, where the kitchen robot's
+//! `dispose-trash` wants it.
 
 use crate::world::fact::Fact;
 use crate::world::gen::{metres, pick, rng, take, wall_slots};
@@ -48,11 +56,12 @@ const OBJECTS: [(&str, &[&str]); 6] = [
 fn layout(seed: u64) -> (Layout, Vec<Vec<(&'static str, bool)>>) {
     let r = &mut rng(seed, 1);
     // Rooms on a 3 x 2 grid of columns and rows; kitchen and living room side by side on top.
-    let widths: Vec<f64> = (0..3).map(|_| metres(r, 3.5, 5.0)).collect();
-    let heights: Vec<f64> = (0..2).map(|_| metres(r, 3.5, 4.5)).collect();
+    // Rooms of ProcTHOR's sizes (4.5-6.5 m), so that crossing one takes longer than a pick.
+    let widths: Vec<f64> = (0..3).map(|_| metres(r, 4.5, 6.5)).collect();
+    let heights: Vec<f64> = (0..2).map(|_| metres(r, 4.0, 5.5)).collect();
     let mut extra = vec!["office", "bedroom", "bathroom"];
     extra.shuffle(r);
-    extra.truncate(r.random_range(1..=3));
+    extra.truncate(r.random_range(2..=3));
     let mut cells: Vec<(&str, usize, usize)> = vec![("kitchen", 0, 0), ("living-room", 1, 0)];
     let mut free: Vec<(usize, usize)> = vec![(2, 0), (0, 1), (1, 1), (2, 1)];
     for name in &extra {
@@ -133,7 +142,7 @@ pub(crate) fn robots(layout: &Layout) -> Vec<Robot> {
         },
         Robot {
             id: "living".into(),
-            description: "living-room organiser: sofa, desk, pillows and containers".into(),
+            description: "living-room organiser: sofa, coffee table, desk and stationery".into(),
             reach: all,
             capabilities: vec![],
         },
@@ -179,29 +188,45 @@ pub fn generate(seed: u64) -> World {
         init.push(Fact::new("robot-at", &[&robot.id, start]));
         init.push(Fact::new("hand-free", &[&robot.id]));
     }
-    let responsibilities = vec![
-        Responsibilities::new(
-            "kitchen",
-            &[
-                ("clear-counter", 0.2, vec![]),
-                ("put-food-in-fridge", 0.2, vec![]),
-                ("shelve-mugs-and-plates", 0.2, vec![]),
-                ("dispose-trash", 0.15, vec![]),
-                ("prepare-breakfast", 0.25, vec![]),
-            ],
-        ),
-        Responsibilities::new(
-            "living",
-            &[
-                ("clear-sofa", 0.2, vec![]),
-                ("clear-desk", 0.2, vec![]),
-                ("arrange-pillows", 0.15, vec![]),
-                ("tidy-containers", 0.2, vec![]),
-                ("set-up-desk", 0.25, vec![]),
-            ],
-        ),
-    ];
+    let responsibilities = responsibilities(&objects);
     World::assemble(WorldKind::Home, seed, layout, robots, objects, vec![], statics, init, responsibilities)
+}
+
+/// The two robots' responsibilities over this home's `objects`: a task about one object
+/// (`put-away`, `shelve`, `file`) has one form per object of its class, sharing its weight.
+/// Five kinds each, as few as cover a robot's part of the home: the anticipatory cost is the
+/// expected cost of one next task, so a courtesy pays when the task it helps is likely — spread
+/// over more kinds (we measured six each, with `clear-dining-table` and `arrange-pillows`), each
+/// weighs less, and courteous planning gained 5.2% on myopic instead of 6.2% (seeds 5000-5019).
+pub(crate) fn responsibilities(objects: &[Object]) -> Vec<Responsibilities> {
+    // (id, weight, one form per object for a task about one object).
+    type Kind = (&'static str, f64, Option<Vec<Vec<String>>>);
+    let of = |class: &str| -> Vec<Vec<String>> {
+        objects.iter().filter(|o| o.class == class).map(|o| vec![o.name.clone()]).collect()
+    };
+    // A task about one object of a class the home has none of (all removed on the page) is
+    // not among the robot's tasks; the rest share its weight.
+    let kinds = |list: Vec<Kind>| -> Vec<(&'static str, f64, Vec<Vec<String>>)> {
+        list.into_iter()
+            .filter(|(_, _, forms)| forms.as_ref().is_none_or(|f| !f.is_empty()))
+            .map(|(id, w, forms)| (id, w, forms.unwrap_or_default()))
+            .collect()
+    };
+    let kitchen = kinds(vec![
+        ("clear-counter", 0.2, None),
+        ("put-away", 0.2, Some(of("food"))),
+        ("shelve", 0.15, Some(of("dishware"))),
+        ("dispose-trash", 0.25, None),
+        ("prepare-breakfast", 0.2, None),
+    ]);
+    let living = kinds(vec![
+        ("clear-sofa", 0.25, None),
+        ("clear-coffee-table", 0.15, None),
+        ("file", 0.2, Some(of("stationery"))),
+        ("set-up-desk", 0.2, None),
+        ("have-snack", 0.2, None),
+    ]);
+    vec![Responsibilities::new("kitchen", &kitchen), Responsibilities::new("living", &living)]
 }
 
 /// The goal of a home task, written out over this world's objects; every goal also asks the
@@ -210,34 +235,33 @@ pub fn goal(world: &World, task: &Task) -> String {
     let of =
         |class: &'static str| world.objects.iter().filter(move |o| o.class == class).map(|o| o.name.as_str());
     let all = || world.objects.iter().map(|o| o.name.as_str());
+    let off = |surface: &str| all().map(|o| format!("(not (at {o} {surface}))")).collect::<Vec<_>>();
+    // Tasks about one object always carry it (`Responsibilities::new` gives one form each).
+    let arg = || task.args.first().map(String::as_str).unwrap_or("?");
+    let some_on = |classes: [&str; 2], surface: &str| {
+        classes.map(|c| format!("(exists (?x - {c}) (at ?x {surface}))")).to_vec()
+    };
     let lits: Vec<String> = match task.id.as_str() {
-        "clear-counter" => all().map(|o| format!("(not (at {o} counter))")).collect(),
-        "put-food-in-fridge" => {
-            of("food").map(|o| format!("(at {o} fridge)")).chain(["(not (open fridge))".into()]).collect()
-        }
-        "shelve-mugs-and-plates" => of("dishware").map(|o| format!("(at {o} shelf)")).collect(),
-        "dispose-trash" => of("trash").map(|o| format!("(at {o} bin)")).collect(),
+        // Free destinations: only where things must not be.
+        "clear-counter" => off("counter"),
+        "clear-coffee-table" => off("coffee-table"),
         "clear-sofa" => world
             .objects
             .iter()
             .filter(|o| o.class != "pillow")
             .map(|o| format!("(not (at {} sofa))", o.name))
             .collect(),
-        "clear-desk" => all().map(|o| format!("(not (at {o} desk))")).collect(),
-        "arrange-pillows" => of("pillow").map(|o| format!("(at {o} sofa)")).collect(),
-        // The two tasks that undo others' tidying, so the home never settles for good.
-        "prepare-breakfast" => vec![
-            "(exists (?f - food) (at ?f dining-table))".into(),
-            "(exists (?d - dishware) (at ?d dining-table))".into(),
-        ],
-        "set-up-desk" => vec![
-            "(exists (?s - stationery) (at ?s desk))".into(),
-            "(exists (?d - dishware) (at ?d desk))".into(),
-        ],
-        "tidy-containers" => of("stationery")
-            .map(|o| format!("(at {o} drawer)"))
-            .chain(["(not (open drawer))".into()])
-            .collect(),
+        // One named object where it belongs.
+        "put-away" => vec![format!("(at {} fridge)", arg()), "(not (open fridge))".into()],
+        "shelve" => vec![format!("(at {} shelf)", arg())],
+        "file" => vec![format!("(at {} drawer)", arg()), "(not (open drawer))".into()],
+        // A class where it belongs.
+        "dispose-trash" => of("trash").map(|o| format!("(at {o} bin)")).collect(),
+        // Setting up from whatever is at hand: these undo others' tidying, so the home never
+        // settles for good.
+        "prepare-breakfast" => some_on(["food", "dishware"], "dining-table"),
+        "set-up-desk" => some_on(["stationery", "dishware"], "desk"),
+        "have-snack" => some_on(["food", "dishware"], "coffee-table"),
         other => unreachable!("home task `{other}` has no goal"),
     };
     format!("(and {} (hand-free {}))", lits.join(" "), task.robot)
