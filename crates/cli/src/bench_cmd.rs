@@ -54,7 +54,7 @@ pub struct BenchArgs {
     #[arg(long, default_value_t = SamplingOptions::default().max_proxies)]
     pub max_proxies: usize,
     /// Placements focused sampling proposes per object: the fixtures nearest to where the base
-    /// plan leaves it.
+    /// plan leaves it (in the home, besides every fixture a robot's goal names for it).
     #[arg(long, default_value_t = SamplingOptions::default().placements_per_object)]
     pub placements_per_object: usize,
     /// Annealing iterations of the proactive helper per interlude.
