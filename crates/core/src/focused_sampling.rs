@@ -4,10 +4,10 @@
 //! From the base (myopic) plan we collect the objects it moves or changes; for each we propose
 //! other placements — in the home first every fixture some robot's goal names for it (the bin
 //! for trash, the fridge for food), then the fixtures nearest to where the plan leaves it — and,
-//! where the world has such states, the cleaned or refilled variant; each proposal augments the task's goal ("and the pan on the counter"),
-//! and the proxy task is solved on the same grounded task. Plans that miss the original goal or
-//! call for more help than the base plan are rejected; candidates are deduplicated by terminal
-//! state.
+//! where the world has such states, the cleaned or refilled variant; each proposal augments the
+//! task's goal ("and the pan on the counter"), and the proxy task is solved on the same
+//! grounded task. Plans that miss the original goal or call for more help than the base plan
+//! are rejected; candidates are deduplicated by terminal state.
 
 use crate::planning::{help_calls, plan_with, proxy_search_portfolio};
 use crate::world::{World, WorldKind};
