@@ -291,6 +291,31 @@ mod tests {
     }
 
     #[test]
+    fn in_the_home_the_fixtures_goals_name_come_first_and_together() {
+        let world = World::generate(WorldKind::Home, 3);
+        let g = world.grounded().unwrap();
+        let state = world.initial_state(&world.robot_ids()).unwrap();
+        let destinations = goal_destinations(&world);
+        let names = |p: &[Proxy]| p.iter().flat_map(|x| x.names.clone()).collect::<Vec<_>>();
+        // Trash belongs only in the bin; with no nearest placements asked for, that is all.
+        let wrapper = object_proposals(&world, &g, "wrapper", &state, 0, &destinations);
+        assert_eq!(names(&wrapper), ["(at wrapper bin)"]);
+        // Food: the fridge and the two tables goals set things on, then the nearest others.
+        let apple = object_proposals(&world, &g, "apple", &state, 2, &destinations);
+        let named: Vec<String> = names(&apple[..apple.len() - 2]);
+        for fixture in ["fridge", "dining-table", "coffee-table"] {
+            let place = format!("(at apple {fixture})");
+            assert!(named.contains(&place) || world.init.iter().any(|f| f.to_string() == place), "{named:?}");
+        }
+        // One proposal puts both where they belong at once.
+        let joint = all_where_goals_want(&[wrapper.clone(), apple.clone()], &destinations).unwrap();
+        assert_eq!(joint.literals.pos, [wrapper[0].literals.pos[0], apple[0].literals.pos[0]]);
+        assert!(all_where_goals_want(&[wrapper], &destinations).is_none());
+        // The restaurant's proposals stay the nearest fixtures.
+        assert!(goal_destinations(&World::generate(WorldKind::Restaurant, 3)).is_empty());
+    }
+
+    #[test]
     fn interleaving_takes_one_from_each_list_in_turn() {
         let p = |n: &str| Proxy { names: vec![n.to_string()], literals: Conjunction::default() };
         let out = interleave(vec![vec![p("a1"), p("a2"), p("a3")], vec![p("b1")], vec![p("c1"), p("c2")]]);
