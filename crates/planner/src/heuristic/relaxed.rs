@@ -162,16 +162,26 @@ const BUCKET_COST_LIMIT: Cost = 1000;
 /// The exploration's priority queue. Keys only grow during one exploration (a unary operator
 /// fires at no less than the cost of the fact that fired it), which a bucket queue needs.
 enum Queue {
-    Buckets { buckets: Vec<Vec<FactId>>, current: usize },
+    /// `top` is the highest bucket pushed to since the last clear: clearing touches only the
+    /// buckets from `current` to it (those below `current` were popped empty), not every bucket
+    /// an earlier exploration grew.
+    Buckets {
+        buckets: Vec<Vec<FactId>>,
+        current: usize,
+        top: usize,
+    },
     Heap(BinaryHeap<Reverse<(Cost, FactId)>>),
 }
 
 impl Queue {
     fn clear(&mut self) {
         match self {
-            Queue::Buckets { buckets, current } => {
-                buckets.iter_mut().for_each(Vec::clear);
+            Queue::Buckets { buckets, current, top } => {
+                if let Some(live) = buckets.get_mut(*current..=*top) {
+                    live.iter_mut().for_each(Vec::clear);
+                }
                 *current = 0;
+                *top = 0;
             }
             Queue::Heap(h) => h.clear(),
         }
@@ -180,12 +190,13 @@ impl Queue {
     #[inline]
     fn push(&mut self, cost: Cost, f: FactId) {
         match self {
-            Queue::Buckets { buckets, .. } => {
+            Queue::Buckets { buckets, top, .. } => {
                 let c = cost as usize;
                 if c >= buckets.len() {
                     buckets.resize_with(c + 1, Vec::new);
                 }
                 buckets[c].push(f);
+                *top = (*top).max(c);
             }
             Queue::Heap(h) => h.push(Reverse((cost, f))),
         }
@@ -194,8 +205,8 @@ impl Queue {
     #[inline]
     fn pop(&mut self) -> Option<(Cost, FactId)> {
         match self {
-            Queue::Buckets { buckets, current } => {
-                while *current < buckets.len() {
+            Queue::Buckets { buckets, current, top } => {
+                while *current <= *top && *current < buckets.len() {
                     if let Some(f) = buckets[*current].pop() {
                         return Some((*current as Cost, f));
                     }
@@ -250,7 +261,7 @@ impl<'t> RelaxedExploration<'t> {
             unsatisfied: vec![0; relaxed.op.len()],
             accumulated: vec![0; relaxed.op.len()],
             queue: if relaxed.max_cost <= BUCKET_COST_LIMIT {
-                Queue::Buckets { buckets: Vec::new(), current: 0 }
+                Queue::Buckets { buckets: Vec::new(), current: 0, top: 0 }
             } else {
                 Queue::Heap(BinaryHeap::new())
             },
@@ -260,55 +271,66 @@ impl<'t> RelaxedExploration<'t> {
         }
     }
 
-    fn relax(&mut self, u: u32, cost: Cost) {
-        for &f in self.relaxed.effects_of(u) {
-            if cost < self.fact_cost[f as usize] {
-                self.fact_cost[f as usize] = cost;
-                self.reached_by[f as usize] = u;
-                self.queue.push(cost, f);
-            }
-        }
-    }
-
     /// Computes the relaxed cost of every fact from `state` that can matter for the goal: the
     /// exploration stops once every goal alternative is settled, or once the costs being settled
     /// exceed the value of the best settled alternative (no other can then beat or tie it, and
     /// every fact its relaxed plan needs is settled). With no goal alternatives it explores all.
     pub fn explore(&mut self, state: &State) {
+        match self.combine {
+            Combine::Add => self.explore_combining::<true>(state),
+            Combine::Max => self.explore_combining::<false>(state),
+        }
+    }
+
+    /// [`explore`](Self::explore) with the combination fixed at compile time (`ADD`: h_add,
+    /// else h_max), and the working vectors borrowed apart, so that the inner loop over an
+    /// operator's watchers keeps them in registers: it is where most planning time goes.
+    fn explore_combining<const ADD: bool>(&mut self, state: &State) {
         let r = self.relaxed;
-        self.fact_cost.fill(INFINITE);
-        self.reached_by.fill(u32::MAX);
-        self.accumulated.fill(0);
-        self.unsatisfied.copy_from_slice(&r.pre_count);
-        self.queue.clear();
+        let RelaxedExploration {
+            fact_cost,
+            reached_by,
+            unsatisfied,
+            accumulated,
+            queue,
+            goal_facts,
+            alternatives_of,
+            unsettled,
+            ..
+        } = self;
+        fact_cost.fill(INFINITE);
+        reached_by.fill(u32::MAX);
+        accumulated.fill(0);
+        unsatisfied.copy_from_slice(&r.pre_count);
+        queue.clear();
         let n = r.num_facts;
         for f in 0..n {
             let relaxed_fact = if state.has(f as FactId) { f } else { n + f };
-            self.fact_cost[relaxed_fact] = 0;
-            self.queue.push(0, relaxed_fact as FactId);
+            fact_cost[relaxed_fact] = 0;
+            queue.push(0, relaxed_fact as FactId);
         }
         for &u in &r.no_pre {
-            self.relax(u, r.cost[u as usize]);
+            relax(r, u, r.cost[u as usize], fact_cost, reached_by, queue);
         }
-        for (left, alt) in self.unsettled.iter_mut().zip(&self.goal_facts) {
+        for (left, alt) in unsettled.iter_mut().zip(goal_facts.iter()) {
             *left = alt.len() as u32;
         }
-        let stops = !self.goal_facts.is_empty();
-        let mut open_alternatives = self.goal_facts.iter().filter(|alt| !alt.is_empty()).count();
-        let mut best_settled = if open_alternatives < self.goal_facts.len() { 0 } else { INFINITE };
-        while let Some((c, f)) = self.queue.pop() {
-            if c > self.fact_cost[f as usize] {
+        let stops = !goal_facts.is_empty();
+        let mut open_alternatives = goal_facts.iter().filter(|alt| !alt.is_empty()).count();
+        let mut best_settled = if open_alternatives < goal_facts.len() { 0 } else { INFINITE };
+        while let Some((c, f)) = queue.pop() {
+            if c > fact_cost[f as usize] {
                 continue;
             }
             if stops && c > best_settled {
                 break;
             }
-            for &a in &self.alternatives_of[f as usize] {
-                let left = &mut self.unsettled[a as usize];
+            for &a in &alternatives_of[f as usize] {
+                let left = &mut unsettled[a as usize];
                 *left -= 1;
                 if *left == 0 {
                     open_alternatives -= 1;
-                    best_settled = best_settled.min(self.alternative_value(a as usize));
+                    best_settled = best_settled.min(value_of(&goal_facts[a as usize], fact_cost, ADD));
                 }
             }
             if stops && open_alternatives == 0 {
@@ -316,13 +338,11 @@ impl<'t> RelaxedExploration<'t> {
             }
             for &u in r.watchers(f) {
                 let ui = u as usize;
-                self.accumulated[ui] = match self.combine {
-                    Combine::Add => self.accumulated[ui].saturating_add(c),
-                    Combine::Max => self.accumulated[ui].max(c),
-                };
-                self.unsatisfied[ui] -= 1;
-                if self.unsatisfied[ui] == 0 {
-                    self.relax(u, self.accumulated[ui].saturating_add(r.cost[ui]));
+                let so_far = if ADD { accumulated[ui].saturating_add(c) } else { accumulated[ui].max(c) };
+                accumulated[ui] = so_far;
+                unsatisfied[ui] -= 1;
+                if unsatisfied[ui] == 0 {
+                    relax(r, u, so_far.saturating_add(r.cost[ui]), fact_cost, reached_by, queue);
                 }
             }
         }
@@ -337,18 +357,7 @@ impl<'t> RelaxedExploration<'t> {
     /// The value of goal alternative `i` from the current fact costs (`INFINITE` if a fact of
     /// it is unreached).
     fn alternative_value(&self, i: usize) -> Cost {
-        let mut v: Cost = 0;
-        for &f in &self.goal_facts[i] {
-            let c = self.fact_cost[f as usize];
-            if c == INFINITE {
-                return INFINITE;
-            }
-            v = match self.combine {
-                Combine::Add => v.saturating_add(c),
-                Combine::Max => v.max(c),
-            };
-        }
-        v
+        value_of(&self.goal_facts[i], &self.fact_cost, self.combine == Combine::Add)
     }
 
     /// The value of each goal alternative after [`explore`](Self::explore); the best one's index.
@@ -363,6 +372,40 @@ impl<'t> RelaxedExploration<'t> {
         }
         best
     }
+}
+
+/// Unary operator `u` fires at `cost`: each of its adds that this reaches more cheaply than
+/// before gets that cost and `u` as its best supporter.
+#[inline]
+fn relax(
+    r: &RelaxedTask,
+    u: u32,
+    cost: Cost,
+    fact_cost: &mut [Cost],
+    reached_by: &mut [u32],
+    queue: &mut Queue,
+) {
+    for &f in r.effects_of(u) {
+        if cost < fact_cost[f as usize] {
+            fact_cost[f as usize] = cost;
+            reached_by[f as usize] = u;
+            queue.push(cost, f);
+        }
+    }
+}
+
+/// The cost of reaching every fact of `facts` (`INFINITE` if one is unreached): their sum
+/// (`add`) or their maximum.
+fn value_of(facts: &[FactId], fact_cost: &[Cost], add: bool) -> Cost {
+    let mut v: Cost = 0;
+    for &f in facts {
+        let c = fact_cost[f as usize];
+        if c == INFINITE {
+            return INFINITE;
+        }
+        v = if add { v.saturating_add(c) } else { v.max(c) };
+    }
+    v
 }
 
 impl Heuristic for RelaxedExploration<'_> {
