@@ -8,10 +8,11 @@ use crate::paper::paper_row;
 use crate::plot::{line_chart, Series};
 use crate::progress::{duration, Progress};
 use crate::results_file::{Header, ResultsFile};
-use courtesy_core::run::experiment::ArmSummary;
 use courtesy_core::run::experiment::{
     run_setting_sequence, summarise, Arm, ExperimentOptions, SequenceRecord, Setting, SettingSummary,
 };
+use courtesy_core::run::experiment::{ArmSummary, PhaseProfile};
+use courtesy_core::run::statistics::Spread;
 use courtesy_core::{EstimatorKind, ProactiveOptions, SamplingOptions, World, WorldKind};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -336,6 +337,20 @@ fn write_outputs(args: &BenchArgs, report: &Report) -> Result<(), Failure> {
 }
 
 /// The table in the paper's layout, with our 95% intervals and help calls, the paper beside.
+/// Where an arm's steps that chose among candidates spent their time, per phase.
+fn phase_line(arm: &str, p: &PhaseProfile) -> String {
+    let f = |s: &Spread| format!("{:.1}/{:.1}/{:.1}/{:.1}", s.mean, s.median, s.p95, s.max);
+    format!(
+        "{arm} step phases, ms mean/median/p95/max over {} steps: base plan {}, sampling {}, estimation {}, choice {}; whole step {}",
+        p.steps,
+        f(&p.base_plan),
+        f(&p.sampling),
+        f(&p.estimation),
+        f(&p.choice),
+        f(&p.total)
+    )
+}
+
 fn table(report: &Report, args: &BenchArgs) -> String {
     let mut out = String::new();
     let n = report.configs.first().map_or(0, |c| c.summary.sequences);
@@ -417,6 +432,11 @@ fn table(report: &Report, args: &BenchArgs) -> String {
             "  tasks at no cost (goal already held): {}",
             per_arm(&|p| format!("{:.1}%", p.zero_cost_tasks_pct))
         );
+        for arm in &c.setting.arms {
+            if let Some(profile) = &c.summary.policies[arm.name()].phases {
+                let _ = writeln!(out, "  {}", phase_line(arm.name(), profile));
+            }
+        }
     }
     let _ = writeln!(out, "\nwall time {} ; results in {}", duration(report.wall_s), args.out.display());
     out

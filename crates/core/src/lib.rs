@@ -36,7 +36,7 @@ pub use focused_sampling::{focused_sampling, Candidate, SamplingOptions};
 pub use policy::anticipatory::{Anticipatory, Objective};
 pub use policy::myopic::Myopic;
 pub use policy::proactive::{Proactive, ProactiveOptions};
-pub use policy::{Decision, Interlude, Policy, PolicyKind, ScoredCandidate, StepContext};
+pub use policy::{Decision, Interlude, Policy, PolicyKind, ScoredCandidate, StepContext, StepPhases};
 pub use run::scenario::Scenario;
 pub use run::sequence::{
     assign, draw_sequence, run_sequence, run_sequence_with, simulate, Assignment, SequenceResult, StepRecord,

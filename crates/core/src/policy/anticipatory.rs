@@ -12,8 +12,9 @@ use crate::cost::{plan_seconds, seconds};
 use crate::error::CoreError;
 use crate::focused_sampling::{focused_sampling, Candidate, SamplingOptions};
 use crate::planning::{plan_task, Failure};
-use crate::policy::{Decision, Policy, PolicyKind, ScoredCandidate, StepContext};
+use crate::policy::{Decision, Policy, PolicyKind, ScoredCandidate, StepContext, StepPhases};
 use serde::Serialize;
+use web_time::Instant;
 
 /// Whose future a policy anticipates.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -61,11 +62,12 @@ impl Anticipatory {
         Anticipatory { objective, estimator, sampling }
     }
 
-    fn score(
+    /// Each candidate's `V_ap` per robot whose future counts, and those robots.
+    fn estimate(
         &mut self,
         ctx: &StepContext<'_>,
         candidates: &[Candidate],
-    ) -> Result<Vec<ScoredCandidate>, CoreError> {
+    ) -> Result<(Vec<Vec<f64>>, Vec<String>), CoreError> {
         let robots = self.objective.robots(&ctx.task.robot, ctx.tasked);
         // The next task starts once the world has done what it does between tasks (the
         // restaurant's diners eat), so that is the state whose future is estimated.
@@ -73,27 +75,35 @@ impl Anticipatory {
             .iter()
             .map(|c| Ok(ctx.world.between_tasks(&c.end)?.0))
             .collect::<Result<Vec<_>, CoreError>>()?;
-        let values = self.estimator.anticipatory_costs(&ends, &robots)?;
-        let task = ctx.grounded.task();
-        let scored: Vec<ScoredCandidate> = candidates
-            .iter()
-            .zip(values)
-            .map(|(c, v)| {
-                let future: f64 = v.iter().sum();
-                ScoredCandidate {
-                    augmentation: c.augmentation.clone(),
-                    plan: c.plan.names(task).into_iter().map(str::to_string).collect(),
-                    cost: plan_seconds(c.plan.cost),
-                    help_calls: c.help_calls,
-                    anticipatory: robots.iter().cloned().zip(v.iter().map(|&x| seconds(x))).collect(),
-                    total: seconds(c.plan.cost as f64 + future),
-                    chosen: false,
-                    end: c.end.clone(),
-                }
-            })
-            .collect();
-        Ok(scored)
+        Ok((self.estimator.anticipatory_costs(&ends, &robots)?, robots))
     }
+}
+
+/// The candidates with their scores: plan cost plus the summed `V_ap` of `robots`.
+fn score(
+    ctx: &StepContext<'_>,
+    candidates: &[Candidate],
+    values: Vec<Vec<f64>>,
+    robots: &[String],
+) -> Vec<ScoredCandidate> {
+    let task = ctx.grounded.task();
+    candidates
+        .iter()
+        .zip(values)
+        .map(|(c, v)| {
+            let future: f64 = v.iter().sum();
+            ScoredCandidate {
+                augmentation: c.augmentation.clone(),
+                plan: c.plan.names(task).into_iter().map(str::to_string).collect(),
+                cost: plan_seconds(c.plan.cost),
+                help_calls: c.help_calls,
+                anticipatory: robots.iter().cloned().zip(v.iter().map(|&x| seconds(x))).collect(),
+                total: seconds(c.plan.cost as f64 + future),
+                chosen: false,
+                end: c.end.clone(),
+            }
+        })
+        .collect()
 }
 
 /// The index of the least total; ties go to the cheaper plan, then to the earlier candidate
@@ -119,6 +129,8 @@ impl Policy for Anticipatory {
     /// The decision carries the scored candidates; none after the last task of a sequence,
     /// which is planned myopically.
     fn decide(&mut self, ctx: &StepContext<'_>) -> Result<Result<Decision, Failure>, CoreError> {
+        let clock = Instant::now();
+        let lap = || clock.elapsed().as_secs_f64() * 1e3;
         let base = match plan_task(ctx.grounded, ctx.state, ctx.goal) {
             Ok(plan) => plan,
             Err(failure) => return Ok(Err(failure)),
@@ -126,13 +138,23 @@ impl Policy for Anticipatory {
         if ctx.is_last {
             return Ok(Ok(Decision::of_plan(ctx.grounded, ctx.state, base)));
         }
+        let planned = lap();
         let mut candidates =
             focused_sampling(ctx.world, ctx.grounded, ctx.state, ctx.goal, &base, &self.sampling);
-        let mut scored = self.score(ctx, &candidates)?;
+        let sampled = lap();
+        let (values, robots) = self.estimate(ctx, &candidates)?;
+        let estimated = lap();
+        let mut scored = score(ctx, &candidates, values, &robots);
         let best = choose(&scored);
         scored[best].chosen = true;
         let c = candidates.swap_remove(best);
-        Ok(Ok(Decision { plan: c.plan, end: c.end, candidates: scored }))
+        let phases = StepPhases {
+            base_plan_ms: planned,
+            sampling_ms: sampled - planned,
+            estimation_ms: estimated - sampled,
+            choice_ms: lap() - estimated,
+        };
+        Ok(Ok(Decision { plan: c.plan, end: c.end, candidates: scored, phases: Some(phases) }))
     }
 }
 

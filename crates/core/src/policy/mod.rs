@@ -39,6 +39,21 @@ pub struct StepContext<'a> {
     pub is_last: bool,
 }
 
+/// Where one anticipatory step's planning time went, in milliseconds: the base plan, focused
+/// sampling (its proxy searches), estimating the candidates' anticipatory costs (with the world's
+/// doings between tasks applied to each end), and scoring and choosing.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct StepPhases {
+    /// Planning the task itself.
+    pub base_plan_ms: f64,
+    /// Focused sampling: proposing and planning the proxies.
+    pub sampling_ms: f64,
+    /// The estimator on every candidate's end.
+    pub estimation_ms: f64,
+    /// Scoring the candidates and choosing one.
+    pub choice_ms: f64,
+}
+
 /// A chosen plan, the state it ends in, and why it was chosen.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Decision {
@@ -49,13 +64,15 @@ pub struct Decision {
     /// The candidates the policy weighed, scored, the chosen one marked (empty for a policy
     /// that does not choose among candidates, and for a task planned myopically).
     pub candidates: Vec<ScoredCandidate>,
+    /// Where the time went, for a policy that chose among candidates.
+    pub phases: Option<StepPhases>,
 }
 
 impl Decision {
     /// The plan, taken as it is, from `start`.
     pub fn of_plan(grounded: &Grounded, start: &State, plan: Plan) -> Decision {
         let end = plan.end_state(grounded.task(), start);
-        Decision { plan, end, candidates: Vec::new() }
+        Decision { plan, end, candidates: Vec::new(), phases: None }
     }
 }
 

@@ -157,7 +157,7 @@ impl Proactive {
         }
         Ok(best.map(|(_, plan)| {
             let end = plan.end_state(task, start);
-            Decision { plan, end, candidates: Vec::new() }
+            Decision { plan, end, candidates: Vec::new(), phases: None }
         }))
     }
 }

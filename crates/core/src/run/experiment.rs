@@ -9,9 +9,9 @@ use crate::error::CoreError;
 use crate::focused_sampling::SamplingOptions;
 use crate::planning::{Failure, FAILED_TASK_COST};
 use crate::policy::proactive::{Proactive, ProactiveOptions};
-use crate::policy::{Interlude, PolicyKind};
+use crate::policy::{Interlude, PolicyKind, StepPhases};
 use crate::run::sequence::{draw_sequence, run_sequence_with, Assignment, SequenceResult};
-use crate::run::statistics::{mean_ci95, median};
+use crate::run::statistics::{mean_ci95, median, spread, Spread};
 use crate::world::{World, WorldKind};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -158,6 +158,9 @@ pub struct ArmRecord {
     pub step_costs: Vec<f64>,
     /// Each task's planning time, in milliseconds.
     pub step_ms: Vec<f64>,
+    /// Where the time went, for each step that chose among candidates.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub step_phases: Vec<StepPhases>,
     /// Cost of the helper's interludes, in seconds (not in `total_cost`).
     pub helper_cost: f64,
 }
@@ -173,6 +176,7 @@ impl ArmRecord {
             zero_cost: r.steps.iter().filter(|s| !s.failed && s.cost == 0.0).count(),
             step_costs: r.steps.iter().map(|s| s.cost).collect(),
             step_ms: r.steps.iter().map(|s| s.planner_ms).collect(),
+            step_phases: r.steps.iter().filter_map(|s| s.phases).collect(),
             helper_cost: r.interludes.iter().map(|s| s.cost).sum(),
         }
     }
@@ -254,9 +258,44 @@ pub struct ArmSummary {
     pub mean_step_ms: f64,
     /// Median planning time per task, in milliseconds.
     pub median_step_ms: f64,
+    /// Where the time of its steps that chose among candidates went (the anticipatory arms).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub phases: Option<PhaseProfile>,
     /// Mean cost of the helper's interludes per sequence (the proactive arm only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mean_helper_cost: Option<f64>,
+}
+
+/// The spread of each phase of the steps that chose among candidates, in milliseconds.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PhaseProfile {
+    /// How many steps.
+    pub steps: usize,
+    /// Planning the task itself.
+    pub base_plan: Spread,
+    /// Focused sampling's proxy searches.
+    pub sampling: Spread,
+    /// The estimator.
+    pub estimation: Spread,
+    /// Scoring and choosing.
+    pub choice: Spread,
+    /// The whole step.
+    pub total: Spread,
+}
+
+impl PhaseProfile {
+    /// The profile of `phases`; none for no steps.
+    pub fn of(phases: &[StepPhases]) -> Option<PhaseProfile> {
+        let of = |f: fn(&StepPhases) -> f64| spread(phases.iter().map(f).collect());
+        (!phases.is_empty()).then(|| PhaseProfile {
+            steps: phases.len(),
+            base_plan: of(|p| p.base_plan_ms),
+            sampling: of(|p| p.sampling_ms),
+            estimation: of(|p| p.estimation_ms),
+            choice: of(|p| p.choice_ms),
+            total: of(|p| p.base_plan_ms + p.sampling_ms + p.estimation_ms + p.choice_ms),
+        })
+    }
 }
 
 /// One setting's figures.
@@ -307,6 +346,9 @@ pub fn summarise(setting: &Setting, records: &[SequenceRecord]) -> SettingSummar
                 ),
                 mean_step_ms: ms.iter().sum::<f64>() / ms.len().max(1) as f64,
                 median_step_ms: median(ms),
+                phases: PhaseProfile::of(
+                    &rs.iter().flat_map(|r| r.step_phases.iter().copied()).collect::<Vec<_>>(),
+                ),
                 mean_helper_cost: (arm == Arm::CourteousProactive).then(|| per_sequence(&|r| r.helper_cost)),
             },
         );
@@ -381,6 +423,19 @@ mod tests {
                 assert_eq!(run.step_costs.len(), 4);
                 assert!((run.step_costs.iter().sum::<f64>() - run.total_cost).abs() < 1e-9);
             }
+            // Every step but the last (planned myopically) and the failed ones chose among
+            // candidates, and its phases add up to no more than the step's time.
+            assert!(r.runs["myopic"].step_phases.is_empty());
+            for arm in ["selfish", "courteous"] {
+                let run = &r.runs[arm];
+                assert!(!run.step_phases.is_empty() && run.step_phases.len() <= 3, "{arm}: {run:?}");
+                let spent: f64 = run
+                    .step_phases
+                    .iter()
+                    .map(|p| p.base_plan_ms + p.sampling_ms + p.estimation_ms + p.choice_ms)
+                    .sum();
+                assert!(spent <= run.step_ms.iter().sum::<f64>() + 1e-6, "{arm}: {run:?}");
+            }
         }
         let s = summarise(&setting, &records);
         assert_eq!((s.sequences, s.tasks_per_sequence), (2, 4));
@@ -389,5 +444,10 @@ mod tests {
         let want = (myopic - courteous) / myopic * 100.0;
         assert!((s.improvement_pct["courteous_vs_myopic"] - want).abs() < 1e-9);
         assert_eq!(s.improvement_pct.len(), 2);
+        assert!(s.policies["myopic"].phases.is_none());
+        let profile = s.policies["courteous"].phases.as_ref().unwrap();
+        let steps: usize = records.iter().map(|r| r.runs["courteous"].step_phases.len()).sum();
+        assert_eq!(profile.steps, steps);
+        assert!(profile.sampling.max >= profile.sampling.p95 && profile.sampling.p95 >= 0.0);
     }
 }

@@ -5,7 +5,7 @@ use crate::cost::plan_seconds;
 use crate::error::CoreError;
 use crate::planning::help_calls;
 use crate::planning::{relaxed_unsolvable, Failure, FAILED_TASK_COST};
-use crate::policy::{Decision, Interlude, Policy, ScoredCandidate, StepContext};
+use crate::policy::{Decision, Interlude, Policy, ScoredCandidate, StepContext, StepPhases};
 use crate::world::gen::rng;
 use crate::world::task::Task;
 use crate::world::World;
@@ -34,6 +34,9 @@ pub struct StepRecord {
     pub plan: Vec<String>,
     /// Time the policy took, in milliseconds.
     pub planner_ms: f64,
+    /// Where that time went (a step that chose among candidates).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub phases: Option<StepPhases>,
     /// The candidate plans the policy weighed and how it scored them (anticipatory policies).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub candidates: Vec<ScoredCandidate>,
@@ -284,6 +287,7 @@ impl Frame<'_> {
                     failed: true,
                     plan: Vec::new(),
                     planner_ms,
+                    phases: None,
                     candidates: Vec::new(),
                     failure: Some(failure),
                     drawn: None,
@@ -331,6 +335,7 @@ fn record(
         failed: false,
         plan,
         planner_ms,
+        phases: d.phases,
         candidates: d.candidates.clone(),
         failure: None,
         drawn: None,

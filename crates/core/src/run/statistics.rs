@@ -14,6 +14,36 @@ pub fn median(mut xs: Vec<f64>) -> f64 {
     }
 }
 
+/// How a sample of times spreads: what a profile prints of each phase.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Spread {
+    /// The mean.
+    pub mean: f64,
+    /// The median.
+    pub median: f64,
+    /// The 95th percentile (nearest rank: the least value with at least 95% of the sample at
+    /// or below it).
+    pub p95: f64,
+    /// The largest value.
+    pub max: f64,
+}
+
+/// The [`Spread`] of `xs`; NaN throughout for none.
+pub fn spread(mut xs: Vec<f64>) -> Spread {
+    if xs.is_empty() {
+        return Spread { mean: f64::NAN, median: f64::NAN, p95: f64::NAN, max: f64::NAN };
+    }
+    xs.sort_by(f64::total_cmp);
+    let n = xs.len();
+    let rank = (0.95 * n as f64).ceil() as usize;
+    Spread {
+        mean: xs.iter().sum::<f64>() / n as f64,
+        p95: xs[rank.clamp(1, n) - 1],
+        max: xs[n - 1],
+        median: median(xs),
+    }
+}
+
 /// The mean of `xs` and the half-width of its 95% confidence interval, from Student's t with
 /// n - 1 degrees of freedom (20 sequences are too few for the normal's 1.96). NaN for an empty
 /// sample; the half-width is NaN for a single value.
@@ -136,6 +166,15 @@ mod tests {
         assert_eq!(median(vec![3.0, 1.0, 2.0]), 2.0);
         assert_eq!(median(vec![4.0, 1.0, 3.0, 2.0]), 2.5);
         assert!(median(Vec::new()).is_nan());
+    }
+
+    #[test]
+    fn spreads_take_the_nearest_rank_percentile() {
+        let s = spread((1..=100).map(f64::from).rev().collect());
+        assert_eq!((s.mean, s.median, s.p95, s.max), (50.5, 50.5, 95.0, 100.0));
+        let s = spread(vec![3.0, 1.0, 2.0]);
+        assert_eq!((s.median, s.p95, s.max), (2.0, 3.0, 3.0));
+        assert!(spread(Vec::new()).p95.is_nan());
     }
 
     #[test]
