@@ -116,6 +116,20 @@ impl RelaxedTask {
         r
     }
 
+    /// The same relaxation choosing its exploration's queue as one whose dearest operator
+    /// costs `max_cost` would: a restriction that drops the dearest operators must not switch
+    /// from the bucket queue to the heap (or back), which would break ties among facts of
+    /// equal cost in another order.
+    pub fn with_queue_of(mut self, max_cost: Cost) -> RelaxedTask {
+        self.max_cost = max_cost;
+        self
+    }
+
+    /// The cost of its dearest operator.
+    pub fn max_cost(&self) -> Cost {
+        self.max_cost
+    }
+
     /// Whether relaxed fact `f` (a fact or a complement) holds in `s`.
     #[inline]
     pub(crate) fn holds(&self, s: &State, f: FactId) -> bool {
@@ -145,6 +159,65 @@ impl RelaxedTask {
     fn watchers(&self, f: FactId) -> &[u32] {
         &self.watch[self.watch_start[f as usize] as usize..self.watch_start[f as usize + 1] as usize]
     }
+}
+
+/// The operators among `keep` that can matter to `goal` in the relaxation: those with an effect
+/// that adds (or, through its complement, deletes) a goal literal or a precondition or
+/// condition of an effect that matters, found backwards from the goal.
+///
+/// The relaxed exploration restricted to these gives every fact that matters the same cost
+/// and the same best supporter as the unrestricted one, so h_max, h_add, h_FF and FF's preferred
+/// operators are unchanged: the operators left out only add facts that no operator kept needs,
+/// so they never lower a cost that matters, and the facts they would have put in the queue
+/// leave the order of the others as it was (each cost's bucket is a stack; a fact that does not
+/// matter only ever fires operators that do not matter).
+pub fn goal_relevant(task: &Task, keep: &[bool], goal: &Goal) -> Vec<bool> {
+    use crate::task::Conjunction;
+    let n = task.num_facts() as FactId;
+    let literals = |c: &Conjunction| -> Vec<FactId> {
+        c.pos.iter().copied().chain(c.neg.iter().map(|&f| n + f)).collect()
+    };
+    // Every effect of a kept operator: its operator and what it needs (the precondition and
+    // its condition); and for each relaxed fact, the effects that add it.
+    let mut effects: Vec<(usize, [&Conjunction; 2])> = Vec::new();
+    let mut adders: Vec<Vec<u32>> = vec![Vec::new(); 2 * n as usize];
+    for (i, o) in task.operators.iter().enumerate().filter(|(i, _)| keep[*i]) {
+        let base = std::iter::once(([&o.pre, &o.pre], &o.add, &o.del));
+        let conditional = o.conditional.iter().map(|c| ([&o.pre, &c.condition], &c.add, &c.del));
+        for (needs, add, del) in base.chain(conditional) {
+            let e = effects.len() as u32;
+            add.iter().for_each(|&f| adders[f as usize].push(e));
+            del.iter().for_each(|&f| adders[(n + f) as usize].push(e));
+            effects.push((i, needs));
+        }
+    }
+    let mut matters = vec![false; 2 * n as usize];
+    let mut work: Vec<FactId> = Vec::new();
+    let need = |facts: Vec<FactId>, matters: &mut [bool], work: &mut Vec<FactId>| {
+        for f in facts {
+            if !std::mem::replace(&mut matters[f as usize], true) {
+                work.push(f);
+            }
+        }
+    };
+    for alternative in &goal.alternatives {
+        need(literals(alternative), &mut matters, &mut work);
+    }
+    let mut used = vec![false; effects.len()];
+    let mut relevant = vec![false; task.operators.len()];
+    while let Some(f) = work.pop() {
+        for &e in &adders[f as usize] {
+            if std::mem::replace(&mut used[e as usize], true) {
+                continue;
+            }
+            let (op, needs) = effects[e as usize];
+            relevant[op] = true;
+            for c in needs {
+                need(literals(c), &mut matters, &mut work);
+            }
+        }
+    }
+    relevant
 }
 
 /// How a unary operator's precondition costs combine.

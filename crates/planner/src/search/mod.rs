@@ -295,32 +295,41 @@ impl Limits {
     }
 }
 
-/// The relaxation and successor generator restricted to the operators relaxed-reachable from
-/// `init`, when that leaves out at least a fifth of them or the heuristic wants unit costs
-/// (otherwise the shared ones serve).
+/// The successor generator restricted to the operators relaxed-reachable from `init`, when that
+/// leaves out at least a fifth of them or the heuristic wants unit costs (otherwise the shared
+/// one serves), and the heuristic's relaxation restricted further to the reachable operators
+/// that matter to `goal` ([`goal_relevant`](crate::heuristic::goal_relevant)): the same
+/// heuristic values from fewer operators.
 fn relevant_operators(
     task: &Task,
     relaxed: &crate::heuristic::RelaxedTask,
     init: &State,
+    goal: &crate::task::Goal,
     unit_costs: bool,
-) -> Option<(crate::heuristic::RelaxedTask, SuccessorGenerator)> {
+) -> (Option<SuccessorGenerator>, crate::heuristic::RelaxedTask) {
     let nowhere = crate::task::Goal { alternatives: Vec::new() };
     let mut exploration =
         crate::heuristic::RelaxedExploration::new(relaxed, &nowhere, crate::heuristic::Combine::Max);
     exploration.explore(init);
-    let keep: Vec<bool> = task
+    let reachable: Vec<bool> = task
         .operators
         .iter()
         .map(|o| relaxed.literals(&o.pre).iter().all(|&f| exploration.reached(f)))
         .collect();
-    let kept = keep.iter().filter(|&&k| k).count();
-    if kept * 5 > task.operators.len() * 4 && !unit_costs {
-        return None;
-    }
-    Some((
-        crate::heuristic::RelaxedTask::restricted(task, &keep, unit_costs),
-        SuccessorGenerator::restricted(task, &keep),
-    ))
+    let kept = reachable.iter().filter(|&&k| k).count();
+    let restricted = kept * 5 <= task.operators.len() * 4 || unit_costs;
+    // The queue the exploration would have used without the relevance restriction.
+    let max_cost = if !restricted {
+        relaxed.max_cost()
+    } else if unit_costs {
+        Cost::from(kept > 0)
+    } else {
+        task.operators.iter().zip(&reachable).filter(|(_, &k)| k).map(|(o, _)| o.cost).max().unwrap_or(0)
+    };
+    let relevant = crate::heuristic::goal_relevant(task, &reachable, goal);
+    let heuristic_task =
+        crate::heuristic::RelaxedTask::restricted(task, &relevant, unit_costs).with_queue_of(max_cost);
+    (restricted.then(|| SuccessorGenerator::restricted(task, &reachable)), heuristic_task)
 }
 
 /// Searches `task` from `init` to `goal`.
@@ -335,11 +344,9 @@ pub fn search(
     let start = Instant::now();
     // Operators that cannot apply in any state reachable from `init` (relaxed reachability:
     // e.g. another robot's actions while one robot acts) are left out of this search.
-    let local = relevant_operators(task, relaxed, init, options.unit_cost_heuristic);
-    let (relaxed, successors) = match &local {
-        Some((r, s)) => (r, s),
-        None => (relaxed, successors),
-    };
+    let (local, relaxed) = relevant_operators(task, relaxed, init, goal, options.unit_cost_heuristic);
+    let relaxed = &relaxed;
+    let successors = local.as_ref().unwrap_or(successors);
     let mut space = SearchSpace {
         task,
         successors,

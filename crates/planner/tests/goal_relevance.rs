@@ -1,0 +1,83 @@
+//! Restricting the heuristic's relaxation to the operators that matter to the goal
+//! (`heuristic::goal_relevant`, which every search does) changes no heuristic value and no
+//! preferred operator. Checked on real files with negative preconditions, conditional effects
+//! and action costs, along a pseudo-random walk from each initial state: at every state h_max,
+//! h_add and h_FF (with its preferred operators) from the restricted relaxation must equal those
+//! from the whole one.
+
+use courtesy_pddl::{parse_domain, parse_problem, Source};
+use courtesy_planner::heuristic::{goal_relevant, Combine, Heuristic, RelaxedExploration, RelaxedTask, FF};
+use courtesy_planner::{Grounded, State};
+
+macro_rules! file {
+    ($path:literal) => {
+        include_str!(concat!("../../../", $path))
+    };
+}
+
+fn grounded(domain: &str, problem: &str) -> Grounded {
+    let d = parse_domain(&Source::new("domain", domain)).unwrap();
+    let p = parse_problem(&Source::new("problem", problem), &d).unwrap();
+    Grounded::new(d, p).unwrap()
+}
+
+/// Compares the heuristics along a walk of `steps` random applicable operators; returns how
+/// many operators the restriction left out.
+fn same_values_along_a_walk(g: &Grounded, steps: usize) -> usize {
+    let task = g.task();
+    let goal = g.goal();
+    let whole = RelaxedTask::new(task);
+    let relevant = goal_relevant(task, &vec![true; task.operators.len()], goal);
+    let part = RelaxedTask::restricted(task, &relevant, false).with_queue_of(whole.max_cost());
+    let mut ff = [FF::new(task, &whole, goal), FF::new(task, &part, goal)];
+    let mut add = [&whole, &part].map(|r| RelaxedExploration::new(r, goal, Combine::Add));
+    let mut max = [&whole, &part].map(|r| RelaxedExploration::new(r, goal, Combine::Max));
+    let mut state: State = g.init().clone();
+    let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
+    for step in 0..steps {
+        let [a, b] = &mut ff;
+        assert_eq!(a.evaluate(&state), b.evaluate(&state), "h_FF at step {step}");
+        assert_eq!(a.preferred(), b.preferred(), "preferred operators at step {step}");
+        let [a, b] = &mut add;
+        assert_eq!(a.evaluate(&state), b.evaluate(&state), "h_add at step {step}");
+        let [a, b] = &mut max;
+        assert_eq!(a.evaluate(&state), b.evaluate(&state), "h_max at step {step}");
+        let applicable: Vec<&_> = task.operators.iter().filter(|o| o.applicable(&state)).collect();
+        if applicable.is_empty() {
+            break;
+        }
+        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        state = applicable[(seed >> 33) as usize % applicable.len()].apply(&state);
+    }
+    relevant.iter().filter(|&&r| !r).count()
+}
+
+#[test]
+fn the_restaurant_with_negative_preconditions_and_costs() {
+    let domain = file!("domains/restaurant/domain.pddl");
+    let left_out = [
+        file!("tests/fixtures/restaurant/food-on-stove.pddl"),
+        file!("tests/fixtures/restaurant/pan-on-high-shelf.pddl"),
+    ]
+    .map(|problem| same_values_along_a_walk(&grounded(domain, problem), 300));
+    assert!(left_out.iter().all(|&n| n > 0), "nothing left out: {left_out:?}");
+}
+
+/// In these every operator can matter to the goal, so the restriction must keep them all.
+#[test]
+fn ipc_tasks_with_conditional_effects_and_costs() {
+    for (domain, problem) in [
+        (file!("tests/ipc/miconic-fulladl/domain.pddl"), file!("tests/ipc/miconic-fulladl/f5-0.pddl")),
+        (
+            file!("tests/ipc/elevators-opt08-strips/domain.pddl"),
+            file!("tests/ipc/elevators-opt08-strips/p01.pddl"),
+        ),
+        (file!("tests/ipc/gripper/domain.pddl"), file!("tests/ipc/gripper/prob01.pddl")),
+        (
+            file!("tests/ipc/parcprinter-opt11-strips/p01-domain.pddl"),
+            file!("tests/ipc/parcprinter-opt11-strips/p01.pddl"),
+        ),
+    ] {
+        assert_eq!(same_values_along_a_walk(&grounded(domain, problem), 200), 0);
+    }
+}
