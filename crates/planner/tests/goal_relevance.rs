@@ -3,11 +3,14 @@
 //! preferred operator. Checked on real files with negative preconditions, conditional effects
 //! and action costs, along a pseudo-random walk from each initial state: at every state h_max,
 //! h_add and h_FF (with its preferred operators) from the restricted relaxation must equal those
-//! from the whole one.
+//! from the whole one. Run natively and, compiled to wasm32, in headless Chromium.
 
 use courtesy_pddl::{parse_domain, parse_problem, Source};
 use courtesy_planner::heuristic::{goal_relevant, Combine, Heuristic, RelaxedExploration, RelaxedTask, FF};
 use courtesy_planner::{Grounded, State};
+use wasm_bindgen_test::*;
+
+wasm_bindgen_test_configure!(run_in_browser);
 
 macro_rules! file {
     ($path:literal) => {
@@ -52,7 +55,7 @@ fn same_values_along_a_walk(g: &Grounded, steps: usize) -> usize {
     relevant.iter().filter(|&&r| !r).count()
 }
 
-#[test]
+#[wasm_bindgen_test(unsupported = test)]
 fn the_restaurant_with_negative_preconditions_and_costs() {
     let domain = file!("domains/restaurant/domain.pddl");
     let left_out = [
@@ -64,7 +67,7 @@ fn the_restaurant_with_negative_preconditions_and_costs() {
 }
 
 /// In these every operator can matter to the goal, so the restriction must keep them all.
-#[test]
+#[wasm_bindgen_test(unsupported = test)]
 fn ipc_tasks_with_conditional_effects_and_costs() {
     for (domain, problem) in [
         (file!("tests/ipc/miconic-fulladl/domain.pddl"), file!("tests/ipc/miconic-fulladl/f5-0.pddl")),
