@@ -6,7 +6,9 @@
 //! from the whole one. Run natively and, compiled to wasm32, in headless Chromium.
 
 use courtesy_pddl::{parse_domain, parse_problem, Source};
-use courtesy_planner::heuristic::{goal_relevant, Combine, Heuristic, RelaxedExploration, RelaxedTask, FF};
+use courtesy_planner::heuristic::{
+    goal_relevant, max_relaxed_cost, Combine, Heuristic, RelaxedExploration, RelaxedTask, FF,
+};
 use courtesy_planner::{Grounded, State};
 use wasm_bindgen_test::*;
 
@@ -30,7 +32,12 @@ fn same_values_along_a_walk(g: &Grounded, steps: usize) -> usize {
     let task = g.task();
     let goal = g.goal();
     let whole = RelaxedTask::new(task);
-    let relevant = goal_relevant(task, &vec![true; task.operators.len()], goal);
+    let all = vec![true; task.operators.len()];
+    // The queue is chosen by the dearest operator, which the search computes without building
+    // the relaxation it would otherwise use.
+    assert_eq!(max_relaxed_cost(task, &all, false), whole.max_cost());
+    assert_eq!(max_relaxed_cost(task, &all, true), RelaxedTask::restricted(task, &all, true).max_cost());
+    let relevant = goal_relevant(task, &all, goal);
     let part = RelaxedTask::restricted(task, &relevant, false).with_queue_of(whole.max_cost());
     let mut ff = [FF::new(task, &whole, goal), FF::new(task, &part, goal)];
     let mut add = [&whole, &part].map(|r| RelaxedExploration::new(r, goal, Combine::Add));

@@ -7,7 +7,7 @@ mod relaxed;
 
 pub use blind::Blind;
 pub use ff::FF;
-pub use relaxed::{goal_relevant, Combine, RelaxedExploration, RelaxedTask};
+pub use relaxed::{goal_relevant, max_relaxed_cost, Combine, RelaxedExploration, RelaxedTask};
 
 use crate::state::State;
 use crate::task::{Cost, Goal, OpId, Task};

@@ -161,6 +161,18 @@ impl RelaxedTask {
     }
 }
 
+/// The cost of the dearest operator among `keep` with an effect in the relaxation (with
+/// `unit_costs`, 1 if there is one): the `max_cost` that [`RelaxedTask::restricted`] with the
+/// same arguments reports, without building it.
+pub fn max_relaxed_cost(task: &Task, keep: &[bool], unit_costs: bool) -> Cost {
+    let has_effect = |o: &crate::task::Operator| {
+        !(o.add.is_empty() && o.del.is_empty())
+            || o.conditional.iter().any(|c| !(c.add.is_empty() && c.del.is_empty()))
+    };
+    let kept = task.operators.iter().zip(keep).filter(|(o, &k)| k && has_effect(o));
+    kept.map(|(o, _)| if unit_costs { 1 } else { o.cost }).max().unwrap_or(0)
+}
+
 /// The operators among `keep` that can matter to `goal` in the relaxation: those with an effect
 /// that adds (or, through its complement, deletes) a goal literal or a precondition or
 /// condition of an effect that matters, found backwards from the goal.

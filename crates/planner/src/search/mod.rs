@@ -319,12 +319,10 @@ fn relevant_operators(
     let kept = reachable.iter().filter(|&&k| k).count();
     let restricted = kept * 5 <= task.operators.len() * 4 || unit_costs;
     // The queue the exploration would have used without the relevance restriction.
-    let max_cost = if !restricted {
-        relaxed.max_cost()
-    } else if unit_costs {
-        Cost::from(kept > 0)
+    let max_cost = if restricted {
+        crate::heuristic::max_relaxed_cost(task, &reachable, unit_costs)
     } else {
-        task.operators.iter().zip(&reachable).filter(|(_, &k)| k).map(|(o, _)| o.cost).max().unwrap_or(0)
+        relaxed.max_cost()
     };
     let relevant = crate::heuristic::goal_relevant(task, &reachable, goal);
     let heuristic_task =
