@@ -69,25 +69,25 @@ impl RelaxedTask {
             v
         };
         for (i, o) in task.operators.iter().enumerate().filter(|(i, _)| keep[*i]) {
-            let mut push = |pre: Vec<FactId>, adds: &[FactId]| {
-                if adds.is_empty() {
+            let mut push = |pre: Vec<FactId>, add: &[FactId], del: &[FactId]| {
+                if !changes_something(add, del) {
                     return;
                 }
                 r.pre.extend_from_slice(&pre);
                 r.pre_start.push(r.pre.len() as u32);
-                r.eff.extend_from_slice(adds);
+                r.eff.extend_from_slice(&literals(add, del));
                 r.eff_start.push(r.eff.len() as u32);
                 r.op.push(i as OpId);
                 r.cost.push(if unit_costs { 1 } else { o.cost });
             };
             let base = literals(&o.pre.pos, &o.pre.neg);
-            push(base.clone(), &literals(&o.add, &o.del));
+            push(base.clone(), &o.add, &o.del);
             for c in &o.conditional {
                 let mut pre = base.clone();
                 pre.extend(literals(&c.condition.pos, &c.condition.neg));
                 pre.sort_unstable();
                 pre.dedup();
-                push(pre, &literals(&c.add, &c.del));
+                push(pre, &c.add, &c.del);
             }
         }
         r.pre_count = r.pre_start.windows(2).map(|w| w[1] - w[0]).collect();
@@ -161,13 +161,19 @@ impl RelaxedTask {
     }
 }
 
+/// Whether an effect becomes a unary operator of the relaxation: one that adds and deletes
+/// nothing cannot change a relaxed state, so [`RelaxedTask::restricted`] leaves it out and
+/// [`max_relaxed_cost`] does not count its cost.
+fn changes_something(add: &[FactId], del: &[FactId]) -> bool {
+    !add.is_empty() || !del.is_empty()
+}
+
 /// The cost of the dearest operator among `keep` with an effect in the relaxation (with
 /// `unit_costs`, 1 if there is one): the `max_cost` that [`RelaxedTask::restricted`] with the
 /// same arguments reports, without building it.
 pub fn max_relaxed_cost(task: &Task, keep: &[bool], unit_costs: bool) -> Cost {
     let has_effect = |o: &crate::task::Operator| {
-        !(o.add.is_empty() && o.del.is_empty())
-            || o.conditional.iter().any(|c| !(c.add.is_empty() && c.del.is_empty()))
+        changes_something(&o.add, &o.del) || o.conditional.iter().any(|c| changes_something(&c.add, &c.del))
     };
     let kept = task.operators.iter().zip(keep).filter(|(o, &k)| k && has_effect(o));
     kept.map(|(o, _)| if unit_costs { 1 } else { o.cost }).max().unwrap_or(0)
