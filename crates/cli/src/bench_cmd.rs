@@ -336,21 +336,31 @@ fn write_outputs(args: &BenchArgs, report: &Report) -> Result<(), Failure> {
     Ok(())
 }
 
-/// The table in the paper's layout, with our 95% intervals and help calls, the paper beside.
-/// Where an arm's steps that chose among candidates spent their time, per phase.
+/// Where an arm's steps that chose among candidates spent their time, per phase, and what
+/// focused sampling did with its proxies.
 fn phase_line(arm: &str, p: &PhaseProfile) -> String {
     let f = |s: &Spread| format!("{:.1}/{:.1}/{:.1}/{:.1}", s.mean, s.median, s.p95, s.max);
+    let x = &p.proxies;
     format!(
-        "{arm} step phases, ms mean/median/p95/max over {} steps: base plan {}, sampling {}, estimation {}, choice {}; whole step {}",
+        "{arm} step phases, ms mean/median/p95/max over {} steps: base plan {}, sampling {}, estimation {}, choice {}; whole step {}\n    \
+         proxies per step: {:.1} proposed, {:.1} planned, {:.1} solved, {:.1} kept; states expanded per solved proxy {:.0}, per unsolved {:.0}; {:.0} evaluations per step",
         p.steps,
         f(&p.base_plan),
         f(&p.sampling),
         f(&p.estimation),
         f(&p.choice),
-        f(&p.total)
+        f(&p.total),
+        x.proposed,
+        x.planned,
+        x.solved,
+        x.accepted,
+        x.expanded_per_solved,
+        x.expanded_per_failed,
+        x.evaluated,
     )
 }
 
+/// The table in the paper's layout, with our 95% intervals and help calls, the paper beside.
 fn table(report: &Report, args: &BenchArgs) -> String {
     let mut out = String::new();
     let n = report.configs.first().map_or(0, |c| c.summary.sequences);

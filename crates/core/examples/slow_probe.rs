@@ -25,7 +25,7 @@ fn main() {
         let s = world.with_acting(&state, &t.robot).expect("robot");
         let goal = world.goal(t).expect("goal");
         let Ok(base) = plan_task(&g, &s, &goal) else { continue };
-        let candidates = focused_sampling(&world, &g, &s, &goal, &base, &SamplingOptions::default());
+        let (candidates, _) = focused_sampling(&world, &g, &s, &goal, &base, &SamplingOptions::default());
         for (ci, c) in candidates.iter().enumerate() {
             for r in world.responsibilities.iter().filter(|r| robots.contains(&r.robot)) {
                 let from = world.with_acting(&c.end, &r.robot).expect("robot");

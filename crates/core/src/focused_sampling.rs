@@ -9,10 +9,10 @@
 //! grounded task. Plans that miss the original goal or call for more help than the base plan
 //! are rejected; candidates are deduplicated by terminal state.
 
-use crate::planning::{help_calls, plan_with, proxy_search_portfolio};
+use crate::planning::{help_calls, plan_with_effort, proxy_search_portfolio};
 use crate::world::{World, WorldKind};
 use courtesy_planner::{Conjunction, FactId, Goal, Grounded, Plan, State};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::collections::HashSet;
 use web_time::{Duration, Instant};
 
@@ -50,6 +50,28 @@ pub struct Candidate {
     pub help_calls: usize,
 }
 
+/// What one step's focused sampling did with its proxies: how many it proposed, planned,
+/// solved and kept, and the search effort, so that a user can see where sampling's time goes.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct SamplingReport {
+    /// Proxies proposed (at most [`SamplingOptions::max_proxies`]).
+    pub proposed: u32,
+    /// Of those, the ones planned (the rest already held at the base plan's end, or
+    /// contradicted the goal).
+    pub planned: u32,
+    /// Of those, the ones a search solved.
+    pub solved: u32,
+    /// Of those, the ones kept as candidates (the rest missed the goal, called more help than
+    /// the base plan, or ended where another candidate ends).
+    pub accepted: u32,
+    /// States expanded by the searches of the proxies that were solved.
+    pub expanded_solved: u64,
+    /// States expanded by the searches of the proxies that were not.
+    pub expanded_failed: u64,
+    /// Heuristic evaluations of all proxy searches.
+    pub evaluated: u64,
+}
+
 /// A goal augmentation: literals with their names, for people.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Proxy {
@@ -58,7 +80,7 @@ pub(crate) struct Proxy {
 }
 
 /// The candidates for reaching `goal` from `start`: the base plan first, then the solved,
-/// accepted, distinct proxies in the order they were proposed.
+/// accepted, distinct proxies in the order they were proposed; and what became of the proxies.
 pub fn focused_sampling(
     world: &World,
     grounded: &Grounded,
@@ -66,7 +88,7 @@ pub fn focused_sampling(
     goal: &Goal,
     base: &Plan,
     options: &SamplingOptions,
-) -> Vec<Candidate> {
+) -> (Vec<Candidate>, SamplingReport) {
     let task = grounded.task();
     let base_end = base.end_state(task, start);
     let base_help = help_calls(grounded, base);
@@ -77,6 +99,7 @@ pub fn focused_sampling(
         end: base_end.clone(),
         help_calls: base_help,
     }];
+    let mut report = SamplingReport::default();
     let clock = Instant::now();
     let portfolio = proxy_search_portfolio();
     let destinations = goal_destinations(world);
@@ -88,19 +111,29 @@ pub fn focused_sampling(
         if options.time_budget.is_some_and(|b| clock.elapsed() > b) {
             break;
         }
+        report.proposed += 1;
         let proxy_goal = goal.and(&proxy.literals);
         if proxy_goal.alternatives.is_empty() || proxy_goal.holds(&base_end) {
             continue;
         }
-        let Ok(plan) = plan_with(grounded, start, &proxy_goal, &portfolio) else { continue };
+        report.planned += 1;
+        let (found, effort) = plan_with_effort(grounded, start, &proxy_goal, &portfolio);
+        report.evaluated += effort.evaluated;
+        let Ok(plan) = found else {
+            report.expanded_failed += effort.expanded;
+            continue;
+        };
+        report.solved += 1;
+        report.expanded_solved += effort.expanded;
         let end = plan.end_state(task, start);
         let help = help_calls(grounded, &plan);
         if !goal.holds(&end) || help > base_help || !seen.insert(end.clone()) {
             continue;
         }
+        report.accepted += 1;
         out.push(Candidate { augmentation: proxy.names, plan, end, help_calls: help });
     }
-    out
+    (out, report)
 }
 
 /// The objects the plan touches (named in its actions, or whose facts it changes), in the
@@ -275,8 +308,12 @@ mod tests {
         let goal = world.goal(&world.task("cook", "make-oats", &[]).unwrap()).unwrap();
         let base = plan_task(&g, &start, &goal).unwrap();
         let options = SamplingOptions { max_proxies: 6, ..SamplingOptions::default() };
-        let candidates = focused_sampling(&world, &g, &start, &goal, &base, &options);
+        let (candidates, report) = focused_sampling(&world, &g, &start, &goal, &base, &options);
         assert!(candidates.len() > 1 && candidates.len() <= 7, "{} candidates", candidates.len());
+        assert_eq!(report.accepted as usize, candidates.len() - 1);
+        assert!(report.proposed <= 6 && report.planned <= report.proposed);
+        assert!(report.accepted <= report.solved && report.solved <= report.planned);
+        assert!(report.expanded_solved > 0 && report.evaluated >= report.expanded_solved);
         assert_eq!(candidates[0].plan, base);
         assert!(candidates[0].augmentation.is_empty());
         let ends: HashSet<&State> = candidates.iter().map(|c| &c.end).collect();

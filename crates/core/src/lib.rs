@@ -32,7 +32,7 @@ pub mod world;
 
 pub use anticipatory_cost::{Estimator, EstimatorKind, OracleEstimator, Shared};
 pub use error::CoreError;
-pub use focused_sampling::{focused_sampling, Candidate, SamplingOptions};
+pub use focused_sampling::{focused_sampling, Candidate, SamplingOptions, SamplingReport};
 pub use policy::anticipatory::{Anticipatory, Objective};
 pub use policy::myopic::Myopic;
 pub use policy::proactive::{Proactive, ProactiveOptions};

@@ -146,17 +146,43 @@ pub fn plan_with(
     goal: &Goal,
     portfolio: &[SearchOptions],
 ) -> Result<Plan, Failure> {
+    plan_with_effort(grounded, state, goal, portfolio).0
+}
+
+/// What the searches of one [`plan_with_effort`] did, summed over the stages it ran.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct SearchEffort {
+    /// Stages of the portfolio run.
+    pub searches: u32,
+    /// States expanded.
+    pub expanded: u64,
+    /// Heuristic evaluations.
+    pub evaluated: u64,
+}
+
+/// [`plan_with`], and what its searches did.
+pub fn plan_with_effort(
+    grounded: &Grounded,
+    state: &State,
+    goal: &Goal,
+    portfolio: &[SearchOptions],
+) -> (Result<Plan, Failure>, SearchEffort) {
+    let mut effort = SearchEffort::default();
     if goal.holds(state) {
-        return Ok(Plan::default());
+        return (Ok(Plan::default()), effort);
     }
     for options in portfolio {
-        match grounded.search(state, goal, options).outcome {
-            Outcome::Solved(plan) => return Ok(plan),
-            Outcome::Unsolvable => return Err(Failure::Unsolvable),
+        let result = grounded.search(state, goal, options);
+        effort.searches += 1;
+        effort.expanded += result.stats.expanded;
+        effort.evaluated += result.stats.evaluated;
+        match result.outcome {
+            Outcome::Solved(plan) => return (Ok(plan), effort),
+            Outcome::Unsolvable => return (Err(Failure::Unsolvable), effort),
             Outcome::LimitReached(_) => {}
         }
     }
-    Err(Failure::LimitReached)
+    (Err(Failure::LimitReached), effort)
 }
 
 /// Whether relaxed reachability alone proves that `goal` cannot be reached from `state` (no

@@ -139,7 +139,7 @@ impl Policy for Anticipatory {
             return Ok(Ok(Decision::of_plan(ctx.grounded, ctx.state, base)));
         }
         let planned = lap();
-        let mut candidates =
+        let (mut candidates, proxies) =
             focused_sampling(ctx.world, ctx.grounded, ctx.state, ctx.goal, &base, &self.sampling);
         let sampled = lap();
         let (values, robots) = self.estimate(ctx, &candidates)?;
@@ -153,6 +153,7 @@ impl Policy for Anticipatory {
             sampling_ms: sampled - planned,
             estimation_ms: estimated - sampled,
             choice_ms: lap() - estimated,
+            proxies,
         };
         Ok(Ok(Decision { plan: c.plan, end: c.end, candidates: scored, phases: Some(phases) }))
     }

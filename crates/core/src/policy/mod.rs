@@ -9,7 +9,7 @@ pub mod proactive;
 
 use crate::anticipatory_cost::Estimator;
 use crate::error::CoreError;
-use crate::focused_sampling::SamplingOptions;
+use crate::focused_sampling::{SamplingOptions, SamplingReport};
 use crate::planning::Failure;
 use crate::world::task::Task;
 use crate::world::World;
@@ -44,6 +44,9 @@ pub struct StepContext<'a> {
 /// doings between tasks applied to each end), and scoring and choosing.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct StepPhases {
+    /// What focused sampling did with its proxies (zero in results written before it was kept).
+    #[serde(default)]
+    pub proxies: SamplingReport,
     /// Planning the task itself.
     pub base_plan_ms: f64,
     /// Focused sampling: proposing and planning the proxies.

@@ -281,6 +281,46 @@ pub struct PhaseProfile {
     pub choice: Spread,
     /// The whole step.
     pub total: Spread,
+    /// What focused sampling did with its proxies, per step.
+    pub proxies: ProxyProfile,
+}
+
+/// Focused sampling's proxies per step, on average over the steps that chose among candidates.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ProxyProfile {
+    /// Proposed per step.
+    pub proposed: f64,
+    /// Planned per step.
+    pub planned: f64,
+    /// Solved per step.
+    pub solved: f64,
+    /// Kept as candidates per step.
+    pub accepted: f64,
+    /// States expanded per solved proxy (NaN for none).
+    pub expanded_per_solved: f64,
+    /// States expanded per proxy planned but not solved (NaN for none).
+    pub expanded_per_failed: f64,
+    /// Heuristic evaluations per step.
+    pub evaluated: f64,
+}
+
+impl ProxyProfile {
+    fn of(phases: &[StepPhases]) -> ProxyProfile {
+        let sum = |f: fn(&StepPhases) -> f64| phases.iter().map(f).sum::<f64>();
+        let per_step = |f: fn(&StepPhases) -> f64| sum(f) / phases.len() as f64;
+        let solved = sum(|p| p.proxies.solved as f64);
+        let failed = sum(|p| (p.proxies.planned - p.proxies.solved) as f64);
+        let ratio = |a: f64, b: f64| if b > 0.0 { a / b } else { f64::NAN };
+        ProxyProfile {
+            proposed: per_step(|p| p.proxies.proposed as f64),
+            planned: per_step(|p| p.proxies.planned as f64),
+            solved: per_step(|p| p.proxies.solved as f64),
+            accepted: per_step(|p| p.proxies.accepted as f64),
+            expanded_per_solved: ratio(sum(|p| p.proxies.expanded_solved as f64), solved),
+            expanded_per_failed: ratio(sum(|p| p.proxies.expanded_failed as f64), failed),
+            evaluated: per_step(|p| p.proxies.evaluated as f64),
+        }
+    }
 }
 
 impl PhaseProfile {
@@ -294,6 +334,7 @@ impl PhaseProfile {
             estimation: of(|p| p.estimation_ms),
             choice: of(|p| p.choice_ms),
             total: of(|p| p.base_plan_ms + p.sampling_ms + p.estimation_ms + p.choice_ms),
+            proxies: ProxyProfile::of(phases),
         })
     }
 }
@@ -449,5 +490,13 @@ mod tests {
         let steps: usize = records.iter().map(|r| r.runs["courteous"].step_phases.len()).sum();
         assert_eq!(profile.steps, steps);
         assert!(profile.sampling.max >= profile.sampling.p95 && profile.sampling.p95 >= 0.0);
+        // What sampling did, averaged from the steps' own reports.
+        let x = &profile.proxies;
+        let phases: Vec<StepPhases> =
+            records.iter().flat_map(|r| r.runs["courteous"].step_phases.iter().copied()).collect();
+        let planned: u32 = phases.iter().map(|p| p.proxies.planned).sum();
+        assert!((x.planned - planned as f64 / steps as f64).abs() < 1e-9);
+        assert!(x.proposed >= x.planned && x.planned >= x.solved && x.solved >= x.accepted);
+        assert!(planned > 0 && x.evaluated > 0.0, "{x:?}");
     }
 }
