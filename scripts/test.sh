@@ -11,12 +11,12 @@ bash .ci/install.sh
 echo "== native tests (cargo test --workspace)"
 cargo test --workspace
 
-# One build for the three crates' browser tests (planner, core with the learned-model parity
-# test, the web app's components): built together, they share one set of features, so tract
-# is compiled for wasm once.
 # The runner gives each test binary 20 s in all by default; the page's tests step the planner on
 # the page's thread, which a slow or loaded machine needs longer for.
 export WASM_BINDGEN_TEST_TIMEOUT="${WASM_BINDGEN_TEST_TIMEOUT:-300}"
+# One build for the three crates' browser tests (planner, core with the learned-model parity
+# test, the web app's components): built together, they share one set of features, so tract
+# is compiled for wasm once.
 echo "== browser tests (wasm-pack test --headless --chrome)"
 wasm-pack test --headless --chrome web --package courtesy-planner --package courtesy-core --package courtesy-web
 

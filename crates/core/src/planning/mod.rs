@@ -152,8 +152,6 @@ pub fn plan_with(
 /// What the searches of one [`plan_with_effort`] did, summed over the stages it ran.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct SearchEffort {
-    /// Stages of the portfolio run.
-    pub searches: u32,
     /// States expanded.
     pub expanded: u64,
     /// Heuristic evaluations.
@@ -173,7 +171,6 @@ pub fn plan_with_effort(
     }
     for options in portfolio {
         let result = grounded.search(state, goal, options);
-        effort.searches += 1;
         effort.expanded += result.stats.expanded;
         effort.evaluated += result.stats.evaluated;
         match result.outcome {
