@@ -58,6 +58,11 @@ pub struct BenchArgs {
     /// plan leaves it (in the home, besides every fixture a robot's goal names for it).
     #[arg(long, default_value_t = SamplingOptions::default().placements_per_object)]
     pub placements_per_object: usize,
+    /// With `--estimator learned`: screen focused sampling's proposals with the estimator, and
+    /// plan from the start only those whose future could beat the best candidate (faster,
+    /// and on held-out sequences less courteous; docs/results/README.md).
+    #[arg(long)]
+    pub screen: bool,
     /// Annealing iterations of the proactive helper per interlude.
     #[arg(long, default_value_t = ProactiveOptions::default().iterations)]
     pub anneal_iterations: usize,
@@ -123,6 +128,13 @@ pub fn run(args: &BenchArgs) -> Result<(String, i32), Failure> {
         return Err(Failure::input(
             "--table2 and --proactive are restaurant experiments: use --world restaurant".into(),
         ));
+    }
+    if args.screen && args.estimator != EstimatorKind::Learned {
+        return Err(Failure::input(format!(
+            "--screen asks the estimator of every proposal, which only the learned one answers in \
+             a millisecond: use --estimator learned (not {})",
+            args.estimator.name()
+        )));
     }
     let settings = settings(args, &World::generate(kind, args.seed))?;
     let sequences = args.sequences.unwrap_or(match kind {
@@ -197,6 +209,7 @@ fn options(args: &BenchArgs) -> ExperimentOptions {
         sampling: SamplingOptions {
             max_proxies: args.max_proxies,
             placements_per_object: args.placements_per_object,
+            screen: args.screen,
             ..SamplingOptions::default()
         },
         proactive: ProactiveOptions { iterations: args.anneal_iterations, ..ProactiveOptions::default() },
@@ -216,6 +229,7 @@ fn header(args: &BenchArgs, setting: &Setting) -> Header {
         max_proxies: args.max_proxies,
         placements_per_object: args.placements_per_object,
         anneal_iterations: if setting.is_proactive() { args.anneal_iterations } else { 0 },
+        screen: args.screen,
     }
 }
 
@@ -343,7 +357,7 @@ fn phase_line(arm: &str, p: &PhaseProfile) -> String {
     let x = &p.proxies;
     format!(
         "{arm} step phases, ms mean/median/p95/max over {} steps: base plan {}, sampling {}, estimation {}, choice {}; whole step {}\n    \
-         proxies per step: {:.1} proposed, {:.1} planned, {:.1} solved, {:.1} kept; states expanded per solved proxy {:.0}, per unsolved {:.0}; {:.0} evaluations per step",
+         proxies per step: {:.1} proposed, {:.1} planned, {:.1} solved, {:.1} kept{}; states expanded per solved proxy {:.0}, per unsolved {:.0}; {:.0} evaluations per step",
         p.steps,
         f(&p.base_plan),
         f(&p.sampling),
@@ -354,6 +368,7 @@ fn phase_line(arm: &str, p: &PhaseProfile) -> String {
         x.planned,
         x.solved,
         x.accepted,
+        if x.screened_out > 0.0 { format!(", {:.1} screened out", x.screened_out) } else { String::new() },
         x.expanded_per_solved,
         x.expanded_per_failed,
         x.evaluated,

@@ -37,6 +37,10 @@ pub struct Header {
     pub placements_per_object: usize,
     /// The proactive helper's iterations (0 without a helper).
     pub anneal_iterations: usize,
+    /// Whether the learned estimator screened focused sampling's proposals (`--screen`);
+    /// absent from results files written before the option existed, which did not.
+    #[serde(default)]
+    pub screen: bool,
 }
 
 fn default_placements() -> usize {

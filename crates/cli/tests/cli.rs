@@ -369,6 +369,12 @@ fn bench_refuses_bad_settings_with_clear_errors() {
     let (code, _, stderr) = run(&["bench", "--world", "home", "--table2", "--out", o]);
     assert_eq!(code, 1);
     assert!(stderr.contains("--world restaurant"), "{stderr}");
+    let (code, _, stderr) = run(&["bench", "--screen", "--sequences", "1", "--out", o]);
+    assert_eq!(code, 1);
+    assert!(
+        stderr.contains("--screen") && stderr.contains("use --estimator learned (not oracle)"),
+        "{stderr}"
+    );
     // Results of other settings in --out are not mixed in silently.
     let args = ["bench", "--robots", "cook", "--sequences", "1", "--tasks-per-robot", "1", "--out", o];
     assert_eq!(run(&args).0, 0);

@@ -8,10 +8,20 @@
 //! task's goal ("and the pan on the counter"), and the proxy task is solved on the same
 //! grounded task. Plans that miss the original goal or call for more help than the base plan
 //! are rejected; candidates are deduplicated by terminal state.
+//!
+//! With an estimator cheap enough to ask once per proposal ([`screened_sampling`]), each proxy
+//! is first solved from where the base plan ends (a short search: most of its goal already
+//! holds there), which gives a plan for it at once, the base plan and that suffix; the
+//! estimator then screens the proxies by the future those plans leave, and only those whose
+//! future could still beat the best candidate get the search from the start that finds a
+//! cheaper way to the same place. A proxy's plan costs at least as much as the base plan, so a
+//! proxy whose future (plus the base plan's cost) is already no better than the best total is
+//! not planned from the start.
 
+use crate::error::CoreError;
 use crate::planning::{help_calls, plan_with_effort, proxy_search_portfolio};
 use crate::world::{World, WorldKind};
-use courtesy_planner::{Conjunction, FactId, Goal, Grounded, Plan, State};
+use courtesy_planner::{Conjunction, FactId, Goal, Grounded, Plan, SearchOptions, State};
 use serde::{Deserialize, Serialize};
 use std::collections::HashSet;
 use web_time::{Duration, Instant};
@@ -29,11 +39,16 @@ pub struct SamplingOptions {
     /// a clock makes the candidates depend on the machine's speed, and every proxy search is
     /// already bounded by expansions ([`proxy_search_portfolio`]), so the step is bounded too.
     pub time_budget: Option<Duration>,
+    /// Whether an estimator cheap enough to ask of every proposal screens them before they are
+    /// planned from the start ([`screened_sampling`]). Off by default: measured on held-out
+    /// three-robot sequences it makes a learned courteous step 7x faster but halves
+    /// courteous planning's saving over myopic (docs/results/README.md).
+    pub screen: bool,
 }
 
 impl Default for SamplingOptions {
     fn default() -> Self {
-        SamplingOptions { max_proxies: 12, placements_per_object: 4, time_budget: None }
+        SamplingOptions { max_proxies: 12, placements_per_object: 4, time_budget: None, screen: false }
     }
 }
 
@@ -48,6 +63,19 @@ pub struct Candidate {
     pub end: State,
     /// How many `help-*` actions it calls.
     pub help_calls: usize,
+}
+
+impl Candidate {
+    /// The base plan as the first candidate.
+    fn of_base(grounded: &Grounded, start: &State, base: &Plan) -> Candidate {
+        let end = base.end_state(grounded.task(), start);
+        Candidate {
+            augmentation: Vec::new(),
+            plan: base.clone(),
+            end,
+            help_calls: help_calls(grounded, base),
+        }
+    }
 }
 
 /// What one step's focused sampling did with its proxies: how many it proposed, planned,
@@ -70,6 +98,41 @@ pub struct SamplingReport {
     pub expanded_failed: u64,
     /// Heuristic evaluations of all proxy searches.
     pub evaluated: u64,
+    /// Screened sampling only: proxies given a plan through where the base plan ends (the base
+    /// plan and a suffix), and kept as candidates.
+    #[serde(default)]
+    pub composed: u32,
+    /// Screened sampling only: proxies whose search from the start was skipped, because the
+    /// future their composed plan leaves could not beat the best candidate.
+    #[serde(default)]
+    pub screened_out: u32,
+}
+
+impl SamplingReport {
+    /// Plans `goal` from `from` with `portfolio`, counting the search as planned, solved or not,
+    /// and its effort.
+    fn search(
+        &mut self,
+        grounded: &Grounded,
+        from: &State,
+        goal: &Goal,
+        portfolio: &[SearchOptions],
+    ) -> Option<Plan> {
+        self.planned += 1;
+        let (found, effort) = plan_with_effort(grounded, from, goal, portfolio);
+        self.evaluated += effort.evaluated;
+        match found {
+            Ok(plan) => {
+                self.solved += 1;
+                self.expanded_solved += effort.expanded;
+                Some(plan)
+            }
+            Err(_) => {
+                self.expanded_failed += effort.expanded;
+                None
+            }
+        }
+    }
 }
 
 /// A goal augmentation: literals with their names, for people.
@@ -90,15 +153,10 @@ pub fn focused_sampling(
     options: &SamplingOptions,
 ) -> (Vec<Candidate>, SamplingReport) {
     let task = grounded.task();
-    let base_end = base.end_state(task, start);
-    let base_help = help_calls(grounded, base);
+    let first = Candidate::of_base(grounded, start, base);
+    let (base_end, base_help) = (first.end.clone(), first.help_calls);
     let mut seen: HashSet<State> = HashSet::from([base_end.clone()]);
-    let mut out = vec![Candidate {
-        augmentation: Vec::new(),
-        plan: base.clone(),
-        end: base_end.clone(),
-        help_calls: base_help,
-    }];
+    let mut out = vec![first];
     let mut report = SamplingReport::default();
     let clock = Instant::now();
     let portfolio = proxy_search_portfolio();
@@ -116,15 +174,7 @@ pub fn focused_sampling(
         if proxy_goal.alternatives.is_empty() || proxy_goal.holds(&base_end) {
             continue;
         }
-        report.planned += 1;
-        let (found, effort) = plan_with_effort(grounded, start, &proxy_goal, &portfolio);
-        report.evaluated += effort.evaluated;
-        let Ok(plan) = found else {
-            report.expanded_failed += effort.expanded;
-            continue;
-        };
-        report.solved += 1;
-        report.expanded_solved += effort.expanded;
+        let Some(plan) = report.search(grounded, start, &proxy_goal, &portfolio) else { continue };
         let end = plan.end_state(task, start);
         let help = help_calls(grounded, &plan);
         if !goal.holds(&end) || help > base_help || !seen.insert(end.clone()) {
@@ -134,6 +184,86 @@ pub fn focused_sampling(
         out.push(Candidate { augmentation: proxy.names, plan, end, help_calls: help });
     }
     (out, report)
+}
+
+/// The summed anticipatory cost of the robots whose future counts, for each of a batch of
+/// terminal states, in plan-cost units: how [`screened_sampling`] asks the policy's estimator.
+pub type Screen<'a> = dyn FnMut(&[State]) -> Result<Vec<f64>, CoreError> + 'a;
+
+/// Focused sampling screened by the estimator (see the module's documentation): the base plan,
+/// then every proxy's composed plan (the base plan and a suffix from its end) in the order the
+/// proxies were proposed, then the plans from the start of the proxies that passed the screen,
+/// most promising first. The same checks as [`focused_sampling`] keep or reject each.
+pub fn screened_sampling(
+    world: &World,
+    grounded: &Grounded,
+    start: &State,
+    goal: &Goal,
+    base: &Plan,
+    options: &SamplingOptions,
+    screen: &mut Screen<'_>,
+) -> Result<(Vec<Candidate>, SamplingReport), CoreError> {
+    let task = grounded.task();
+    let first = Candidate::of_base(grounded, start, base);
+    let (base_end, base_help) = (first.end.clone(), first.help_calls);
+    let mut seen: HashSet<State> = HashSet::from([base_end.clone()]);
+    let mut out = vec![first];
+    let mut report = SamplingReport::default();
+    let portfolio = proxy_search_portfolio();
+    let destinations = goal_destinations(world);
+    let acceptable = |plan: &Plan, end: &State| goal.holds(end) && help_calls(grounded, plan) <= base_help;
+    // Each proxy's composed plan, from the base plan's end.
+    let mut composed: Vec<(Goal, usize)> = Vec::new();
+    for proxy in
+        proxies(world, grounded, start, base, &base_end, options.placements_per_object, &destinations)
+            .into_iter()
+            .take(options.max_proxies)
+    {
+        report.proposed += 1;
+        let proxy_goal = goal.and(&proxy.literals);
+        if proxy_goal.alternatives.is_empty() || proxy_goal.holds(&base_end) {
+            continue;
+        }
+        let Some(suffix) = report.search(grounded, &base_end, &proxy_goal, &portfolio[..1]) else { continue };
+        let plan = Plan {
+            ops: base.ops.iter().chain(&suffix.ops).copied().collect(),
+            cost: base.cost + suffix.cost,
+        };
+        let end = suffix.end_state(task, &base_end);
+        if !acceptable(&plan, &end) || !seen.insert(end.clone()) {
+            continue;
+        }
+        report.composed += 1;
+        let help = help_calls(grounded, &plan);
+        composed.push((proxy_goal, out.len()));
+        out.push(Candidate { augmentation: proxy.names, plan, end, help_calls: help });
+    }
+    // The screen: each candidate's total so far, and what a proxy could at best achieve.
+    let ends: Vec<State> = out.iter().map(|c| c.end.clone()).collect();
+    let future = screen(&ends)?;
+    let totals = out.iter().zip(&future).map(|(c, f)| c.plan.cost as f64 + f);
+    let mut best_total = totals.fold(f64::INFINITY, f64::min);
+    let mut order: Vec<(f64, Goal, usize)> =
+        composed.into_iter().map(|(g, i)| (base.cost as f64 + future[i], g, i)).collect();
+    order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.2.cmp(&b.2)));
+    for (bound, proxy_goal, i) in order {
+        if bound >= best_total {
+            report.screened_out += 1;
+            continue;
+        }
+        let Some(plan) = report.search(grounded, start, &proxy_goal, &portfolio) else { continue };
+        let end = plan.end_state(task, start);
+        if plan.cost >= out[i].plan.cost || !acceptable(&plan, &end) || !seen.insert(end.clone()) {
+            continue;
+        }
+        report.accepted += 1;
+        let value = screen(std::slice::from_ref(&end))?[0];
+        best_total = best_total.min(plan.cost as f64 + value);
+        let help = help_calls(grounded, &plan);
+        let augmentation = out[i].augmentation.clone();
+        out.push(Candidate { augmentation, plan, end, help_calls: help });
+    }
+    Ok((out, report))
 }
 
 /// The objects the plan touches (named in its actions, or whose facts it changes), in the
@@ -299,14 +429,21 @@ mod tests {
     use super::*;
     use crate::planning::plan_task;
 
-    #[test]
-    fn candidates_reach_the_goal_differ_and_start_with_the_base_plan() {
+    /// The Cook's `make-oats` in the restaurant of seed 0 with the Server present, and its
+    /// base plan.
+    fn cook_makes_oats() -> (World, std::sync::Arc<Grounded>, State, Goal, Plan) {
         let world = World::generate(WorldKind::Restaurant, 0);
         let g = world.grounded().unwrap();
         let present = ["cook".to_string(), "server".to_string()];
         let start = world.with_acting(&world.initial_state(&present).unwrap(), "cook").unwrap();
         let goal = world.goal(&world.task("cook", "make-oats", &[]).unwrap()).unwrap();
         let base = plan_task(&g, &start, &goal).unwrap();
+        (world, g, start, goal, base)
+    }
+
+    #[test]
+    fn candidates_reach_the_goal_differ_and_start_with_the_base_plan() {
+        let (world, g, start, goal, base) = cook_makes_oats();
         let options = SamplingOptions { max_proxies: 6, ..SamplingOptions::default() };
         let (candidates, report) = focused_sampling(&world, &g, &start, &goal, &base, &options);
         assert!(candidates.len() > 1 && candidates.len() <= 7, "{} candidates", candidates.len());
@@ -325,6 +462,54 @@ mod tests {
         }
         // The cooked pan is one of the objects proposed elsewhere than the stove.
         assert!(candidates.iter().any(|c| c.augmentation.iter().any(|a| a.starts_with("(at pan"))));
+    }
+
+    #[test]
+    fn screened_sampling_composes_every_proxy_and_plans_from_the_start_only_what_could_win() {
+        let (world, g, start, goal, base) = cook_makes_oats();
+        let base_end = base.end_state(g.task(), &start);
+        let options = SamplingOptions { max_proxies: 6, screen: true, ..SamplingOptions::default() };
+        // A future that is the same everywhere: no proxy can beat the base plan, so none is
+        // planned from the start, and the candidates are the base plan and the composed plans.
+        let mut flat = |ends: &[State]| Ok(vec![0.0; ends.len()]);
+        let (candidates, flat_report) =
+            screened_sampling(&world, &g, &start, &goal, &base, &options, &mut flat).unwrap();
+        let report = flat_report;
+        assert!(report.composed > 0 && report.composed == report.screened_out, "{report:?}");
+        assert_eq!((report.accepted, candidates.len()), (0, 1 + report.composed as usize));
+        for c in &candidates[1..] {
+            assert_eq!(
+                c.plan.ops[..base.ops.len()],
+                base.ops[..],
+                "a composed plan starts with the base plan"
+            );
+            assert!(
+                goal.holds(&c.end) && c.plan.cost > base.cost && c.help_calls <= candidates[0].help_calls
+            );
+            assert_eq!(c.end, c.plan.end_state(g.task(), &start));
+        }
+        // A future that punishes only where the base plan ends: composed proxies could win, so
+        // they are planned from the start (cheapest future first) until a plan as cheap as the
+        // base plan leaves no room for the rest; a plan cheaper than its composed one is kept.
+        let mut dear_base =
+            |ends: &[State]| Ok(ends.iter().map(|e| if *e == base_end { 1e9 } else { 0.0 }).collect());
+        let (candidates, report) =
+            screened_sampling(&world, &g, &start, &goal, &base, &options, &mut dear_base).unwrap();
+        assert!(report.screened_out < report.composed && report.accepted > 0, "{report:?}");
+        let again = report.composed - report.screened_out;
+        assert_eq!(report.planned, flat_report.planned + again, "{report:?}");
+        assert_eq!(candidates.len(), 1 + (report.composed + report.accepted) as usize);
+        let ends: HashSet<&State> = candidates.iter().map(|c| &c.end).collect();
+        assert_eq!(ends.len(), candidates.len(), "terminal states repeat");
+        // An estimator that fails fails the sampling, with its error.
+        let mut broken = |_: &[State]| {
+            Err(CoreError::UnknownRobot {
+                id: "nobody".into(),
+                world: "restaurant".into(),
+                known: "cook".into(),
+            })
+        };
+        assert!(screened_sampling(&world, &g, &start, &goal, &base, &options, &mut broken).is_err());
     }
 
     #[test]

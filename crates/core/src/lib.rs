@@ -32,7 +32,9 @@ pub mod world;
 
 pub use anticipatory_cost::{Estimator, EstimatorKind, OracleEstimator, Shared};
 pub use error::CoreError;
-pub use focused_sampling::{focused_sampling, Candidate, SamplingOptions, SamplingReport};
+pub use focused_sampling::{
+    focused_sampling, screened_sampling, Candidate, SamplingOptions, SamplingReport, Screen,
+};
 pub use policy::anticipatory::{Anticipatory, Objective};
 pub use policy::myopic::Myopic;
 pub use policy::proactive::{Proactive, ProactiveOptions};

@@ -209,6 +209,11 @@ impl Estimator for LearnedEstimator {
         "learned"
     }
 
+    /// One forward pass per robot for the whole batch: about a millisecond.
+    fn screens_proposals(&self) -> bool {
+        true
+    }
+
     fn anticipatory_costs(
         &mut self,
         states: &[State],

@@ -28,6 +28,13 @@ pub trait Estimator {
     /// `V_ap^r(s)` for every state (rows) and robot (columns, in the order of `robots`).
     fn anticipatory_costs(&mut self, states: &[State], robots: &[String])
         -> Result<Vec<Vec<f64>>, CoreError>;
+
+    /// Whether a batch costs so little (about a millisecond) that focused sampling may ask it
+    /// of every proposal before planning any ([`crate::screened_sampling`]). The oracle, which
+    /// plans every task of every robot for each state, does not.
+    fn screens_proposals(&self) -> bool {
+        false
+    }
 }
 
 /// One estimator shared by several users (e.g. the selfish and courteous policies and the
@@ -60,6 +67,10 @@ impl<E: Estimator> Estimator for Shared<E> {
     ) -> Result<Vec<Vec<f64>>, CoreError> {
         self.0.borrow_mut().anticipatory_costs(states, robots)
     }
+
+    fn screens_proposals(&self) -> bool {
+        self.0.borrow().screens_proposals()
+    }
 }
 
 impl Estimator for Box<dyn Estimator> {
@@ -73,6 +84,10 @@ impl Estimator for Box<dyn Estimator> {
         robots: &[String],
     ) -> Result<Vec<Vec<f64>>, CoreError> {
         self.as_mut().anticipatory_costs(states, robots)
+    }
+
+    fn screens_proposals(&self) -> bool {
+        self.as_ref().screens_proposals()
     }
 }
 

@@ -10,9 +10,10 @@
 use crate::anticipatory_cost::Estimator;
 use crate::cost::{plan_seconds, seconds};
 use crate::error::CoreError;
-use crate::focused_sampling::{focused_sampling, Candidate, SamplingOptions};
+use crate::focused_sampling::{focused_sampling, screened_sampling, Candidate, SamplingOptions};
 use crate::planning::{plan_task, Failure};
 use crate::policy::{Decision, Policy, PolicyKind, ScoredCandidate, StepContext, StepPhases};
+use courtesy_planner::State;
 use serde::Serialize;
 use web_time::Instant;
 
@@ -139,8 +140,22 @@ impl Policy for Anticipatory {
             return Ok(Ok(Decision::of_plan(ctx.grounded, ctx.state, base)));
         }
         let planned = lap();
-        let (mut candidates, proxies) =
-            focused_sampling(ctx.world, ctx.grounded, ctx.state, ctx.goal, &base, &self.sampling);
+        let (mut candidates, proxies) = if self.sampling.screen && self.estimator.screens_proposals() {
+            let robots = self.objective.robots(&ctx.task.robot, ctx.tasked);
+            let estimator = &mut self.estimator;
+            let mut screen = |ends: &[State]| -> Result<Vec<f64>, CoreError> {
+                let next = ends
+                    .iter()
+                    .map(|e| Ok(ctx.world.between_tasks(e)?.0))
+                    .collect::<Result<Vec<_>, CoreError>>()?;
+                let values = estimator.anticipatory_costs(&next, &robots)?;
+                Ok(values.iter().map(|v| v.iter().sum()).collect())
+            };
+            let (world, grounded, sampling) = (ctx.world, ctx.grounded, &self.sampling);
+            screened_sampling(world, grounded, ctx.state, ctx.goal, &base, sampling, &mut screen)?
+        } else {
+            focused_sampling(ctx.world, ctx.grounded, ctx.state, ctx.goal, &base, &self.sampling)
+        };
         let sampled = lap();
         let (values, robots) = self.estimate(ctx, &candidates)?;
         let estimated = lap();

@@ -294,8 +294,10 @@ pub struct ProxyProfile {
     pub planned: f64,
     /// Solved per step.
     pub solved: f64,
-    /// Kept as candidates per step.
+    /// Kept as candidates per step (screened sampling's composed plans included).
     pub accepted: f64,
+    /// Screened sampling only: proxies per step whose search from the start the screen skipped.
+    pub screened_out: f64,
     /// States expanded per solved proxy (NaN for none).
     pub expanded_per_solved: f64,
     /// States expanded per proxy planned but not solved (NaN for none).
@@ -315,7 +317,8 @@ impl ProxyProfile {
             proposed: per_step(|p| p.proxies.proposed as f64),
             planned: per_step(|p| p.proxies.planned as f64),
             solved: per_step(|p| p.proxies.solved as f64),
-            accepted: per_step(|p| p.proxies.accepted as f64),
+            accepted: per_step(|p| (p.proxies.accepted + p.proxies.composed) as f64),
+            screened_out: per_step(|p| p.proxies.screened_out as f64),
             expanded_per_solved: ratio(sum(|p| p.proxies.expanded_solved as f64), solved),
             expanded_per_failed: ratio(sum(|p| p.proxies.expanded_failed as f64), failed),
             evaluated: per_step(|p| p.proxies.evaluated as f64),
