@@ -41,7 +41,7 @@ pub struct SamplingOptions {
     pub time_budget: Option<Duration>,
     /// Whether an estimator cheap enough to ask of every proposal screens them before they are
     /// planned from the start ([`screened_sampling`]). Off by default: measured on held-out
-    /// three-robot sequences it makes a learned courteous step 7x faster but halves
+    /// three-robot sequences it makes a learned courteous step 3x faster but halves
     /// courteous planning's saving over myopic (docs/results/README.md).
     pub screen: bool,
 }
@@ -85,7 +85,8 @@ pub struct SamplingReport {
     /// Proxies proposed (at most [`SamplingOptions::max_proxies`]).
     pub proposed: u32,
     /// Of those, the ones planned (the rest already held at the base plan's end, or
-    /// contradicted the goal).
+    /// contradicted the goal); in screened sampling, the searches made, from the base plan's
+    /// end and from the start.
     pub planned: u32,
     /// Of those, the ones a search solved.
     pub solved: u32,
@@ -160,24 +161,16 @@ pub fn focused_sampling(
     let mut report = SamplingReport::default();
     let clock = Instant::now();
     let portfolio = proxy_search_portfolio();
-    let destinations = goal_destinations(world);
-    for proxy in
-        proxies(world, grounded, start, base, &base_end, options.placements_per_object, &destinations)
-            .into_iter()
-            .take(options.max_proxies)
-    {
+    for proxy in proposals(world, grounded, start, base, &base_end, options) {
         if options.time_budget.is_some_and(|b| clock.elapsed() > b) {
             break;
         }
         report.proposed += 1;
-        let proxy_goal = goal.and(&proxy.literals);
-        if proxy_goal.alternatives.is_empty() || proxy_goal.holds(&base_end) {
-            continue;
-        }
+        let Some(proxy_goal) = proxy_goal(goal, &proxy, &base_end) else { continue };
         let Some(plan) = report.search(grounded, start, &proxy_goal, &portfolio) else { continue };
         let end = plan.end_state(task, start);
-        let help = help_calls(grounded, &plan);
-        if !goal.holds(&end) || help > base_help || !seen.insert(end.clone()) {
+        let Some(help) = within_bounds(grounded, goal, base_help, &plan, &end) else { continue };
+        if !seen.insert(end.clone()) {
             continue;
         }
         report.accepted += 1;
@@ -210,31 +203,22 @@ pub fn screened_sampling(
     let mut out = vec![first];
     let mut report = SamplingReport::default();
     let portfolio = proxy_search_portfolio();
-    let destinations = goal_destinations(world);
-    let acceptable = |plan: &Plan, end: &State| goal.holds(end) && help_calls(grounded, plan) <= base_help;
     // Each proxy's composed plan, from the base plan's end.
     let mut composed: Vec<(Goal, usize)> = Vec::new();
-    for proxy in
-        proxies(world, grounded, start, base, &base_end, options.placements_per_object, &destinations)
-            .into_iter()
-            .take(options.max_proxies)
-    {
+    for proxy in proposals(world, grounded, start, base, &base_end, options) {
         report.proposed += 1;
-        let proxy_goal = goal.and(&proxy.literals);
-        if proxy_goal.alternatives.is_empty() || proxy_goal.holds(&base_end) {
-            continue;
-        }
+        let Some(proxy_goal) = proxy_goal(goal, &proxy, &base_end) else { continue };
         let Some(suffix) = report.search(grounded, &base_end, &proxy_goal, &portfolio[..1]) else { continue };
         let plan = Plan {
             ops: base.ops.iter().chain(&suffix.ops).copied().collect(),
             cost: base.cost + suffix.cost,
         };
         let end = suffix.end_state(task, &base_end);
-        if !acceptable(&plan, &end) || !seen.insert(end.clone()) {
+        let Some(help) = within_bounds(grounded, goal, base_help, &plan, &end) else { continue };
+        if !seen.insert(end.clone()) {
             continue;
         }
         report.composed += 1;
-        let help = help_calls(grounded, &plan);
         composed.push((proxy_goal, out.len()));
         out.push(Candidate { augmentation: proxy.names, plan, end, help_calls: help });
     }
@@ -253,17 +237,54 @@ pub fn screened_sampling(
         }
         let Some(plan) = report.search(grounded, start, &proxy_goal, &portfolio) else { continue };
         let end = plan.end_state(task, start);
-        if plan.cost >= out[i].plan.cost || !acceptable(&plan, &end) || !seen.insert(end.clone()) {
+        if plan.cost >= out[i].plan.cost {
+            continue;
+        }
+        let Some(help) = within_bounds(grounded, goal, base_help, &plan, &end) else { continue };
+        if !seen.insert(end.clone()) {
             continue;
         }
         report.accepted += 1;
         let value = screen(std::slice::from_ref(&end))?[0];
         best_total = best_total.min(plan.cost as f64 + value);
-        let help = help_calls(grounded, &plan);
         let augmentation = out[i].augmentation.clone();
         out.push(Candidate { augmentation, plan, end, help_calls: help });
     }
     Ok((out, report))
+}
+
+/// The proxies to try, at most [`SamplingOptions::max_proxies`] of them.
+fn proposals(
+    world: &World,
+    grounded: &Grounded,
+    start: &State,
+    base: &Plan,
+    base_end: &State,
+    options: &SamplingOptions,
+) -> impl Iterator<Item = Proxy> {
+    let destinations = goal_destinations(world);
+    let all = proxies(world, grounded, start, base, base_end, options.placements_per_object, &destinations);
+    all.into_iter().take(options.max_proxies)
+}
+
+/// The task's goal with `proxy`'s literals; none when they contradict it or already hold where
+/// the base plan ends (there is then nothing to plan).
+fn proxy_goal(goal: &Goal, proxy: &Proxy, base_end: &State) -> Option<Goal> {
+    let augmented = goal.and(&proxy.literals);
+    (!augmented.alternatives.is_empty() && !augmented.holds(base_end)).then_some(augmented)
+}
+
+/// The help calls of a proxy's `plan` ending in `end`, if it is a candidate at all: it reaches
+/// the task's goal and calls no more help than the base plan.
+fn within_bounds(
+    grounded: &Grounded,
+    goal: &Goal,
+    base_help: usize,
+    plan: &Plan,
+    end: &State,
+) -> Option<usize> {
+    let help = help_calls(grounded, plan);
+    (goal.holds(end) && help <= base_help).then_some(help)
 }
 
 /// The objects the plan touches (named in its actions, or whose facts it changes), in the

@@ -70,14 +70,23 @@ impl Anticipatory {
         candidates: &[Candidate],
     ) -> Result<(Vec<Vec<f64>>, Vec<String>), CoreError> {
         let robots = self.objective.robots(&ctx.task.robot, ctx.tasked);
-        // The next task starts once the world has done what it does between tasks (the
-        // restaurant's diners eat), so that is the state whose future is estimated.
-        let ends = candidates
-            .iter()
-            .map(|c| Ok(ctx.world.between_tasks(&c.end)?.0))
-            .collect::<Result<Vec<_>, CoreError>>()?;
-        Ok((self.estimator.anticipatory_costs(&ends, &robots)?, robots))
+        let ends: Vec<&State> = candidates.iter().map(|c| &c.end).collect();
+        Ok((futures(ctx, self.estimator.as_mut(), &ends, &robots)?, robots))
     }
+}
+
+/// `V_ap` per robot of `robots` from each of `ends`. The next task starts once the world has
+/// done what it does between tasks (the restaurant's diners eat), so that is the state whose
+/// future is estimated.
+fn futures(
+    ctx: &StepContext<'_>,
+    estimator: &mut dyn Estimator,
+    ends: &[&State],
+    robots: &[String],
+) -> Result<Vec<Vec<f64>>, CoreError> {
+    let next =
+        ends.iter().map(|e| Ok(ctx.world.between_tasks(e)?.0)).collect::<Result<Vec<_>, CoreError>>()?;
+    estimator.anticipatory_costs(&next, robots)
 }
 
 /// The candidates with their scores: plan cost plus the summed `V_ap` of `robots`.
@@ -142,13 +151,9 @@ impl Policy for Anticipatory {
         let planned = lap();
         let (mut candidates, proxies) = if self.sampling.screen && self.estimator.screens_proposals() {
             let robots = self.objective.robots(&ctx.task.robot, ctx.tasked);
-            let estimator = &mut self.estimator;
+            let estimator = self.estimator.as_mut();
             let mut screen = |ends: &[State]| -> Result<Vec<f64>, CoreError> {
-                let next = ends
-                    .iter()
-                    .map(|e| Ok(ctx.world.between_tasks(e)?.0))
-                    .collect::<Result<Vec<_>, CoreError>>()?;
-                let values = estimator.anticipatory_costs(&next, &robots)?;
+                let values = futures(ctx, estimator, &ends.iter().collect::<Vec<_>>(), &robots)?;
                 Ok(values.iter().map(|v| v.iter().sum()).collect())
             };
             let (world, grounded, sampling) = (ctx.world, ctx.grounded, &self.sampling);
