@@ -2,11 +2,13 @@
 
 use crate::ground::{self, lifted::AtomKey, GroundError, GroundLimits};
 use crate::heuristic::RelaxedTask;
+use crate::mutex::Mutexes;
 use crate::search::{self, SearchOptions, SearchResult, SuccessorGenerator};
 use crate::state::State;
 use crate::task::{FactId, Goal, Task};
 use courtesy_pddl::{self as pddl, PddlError, Source};
 use rustc_hash::FxHashMap;
+use std::sync::OnceLock;
 
 /// Why a goal given as PDDL text could not be used.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -31,6 +33,7 @@ pub struct Grounded {
     fact_of: FxHashMap<AtomKey, FactId>,
     domain: pddl::Domain,
     problem: pddl::Problem,
+    mutexes: OnceLock<Mutexes>,
 }
 
 impl Grounded {
@@ -79,12 +82,19 @@ impl Grounded {
             fact_of: g.fact_of,
             domain,
             problem,
+            mutexes: OnceLock::new(),
         })
     }
 
     /// The grounded task.
     pub fn task(&self) -> &Task {
         &self.task
+    }
+
+    /// The task's mutexes, proven on first use (a fixpoint over the pairs of facts that share
+    /// their predicate or an argument; a few milliseconds for the worlds' tasks) and kept.
+    pub fn mutexes(&self) -> &Mutexes {
+        self.mutexes.get_or_init(|| Mutexes::of(&self.task))
     }
 
     /// The lifted domain it was grounded from.

@@ -5,6 +5,8 @@
 //! - [`ground`]: relaxed reachability over the lifted actions, then instantiation with
 //!   quantifiers, disjunctions and conditional effects compiled away ([`Grounded::new`]).
 //! - [`heuristic`]: blind, h_max, h_add and h_FF over the delete relaxation.
+//! - [`mutex`]: fact pairs proven never to hold together, which make some goals unreachable
+//!   without a search.
 //! - [`search`]: eager A*, eager and lazy greedy best-first search, with node and time limits.
 //! - [`validate`]: checks a plan against the *lifted* task, independently of the grounder.
 //! - [`plan`]: the IPC plan format.
@@ -30,6 +32,7 @@
 pub mod ground;
 mod grounded;
 pub mod heuristic;
+pub mod mutex;
 pub mod plan;
 pub mod search;
 mod state;
@@ -39,6 +42,7 @@ pub mod validate;
 pub use ground::{GroundError, GroundLimits, DEFAULT_MAX_INSTANCES};
 pub use grounded::{GoalError, Grounded};
 pub use heuristic::HeuristicKind;
+pub use mutex::Mutexes;
 pub use search::{Algorithm, Limit, Outcome, Plan, SearchOptions, SearchResult, SearchStats};
 pub use state::State;
 pub use task::{ConditionalEffect, Conjunction, Cost, FactId, Goal, OpId, Operator, Task};

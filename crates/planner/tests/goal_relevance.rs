@@ -5,7 +5,9 @@
 //! h_add and h_FF (with its preferred operators) from the restricted relaxation must equal those
 //! from the whole one. Run natively and, compiled to wasm32, in headless Chromium.
 
-use courtesy_pddl::{parse_domain, parse_problem, Source};
+mod common;
+
+use common::grounded;
 use courtesy_planner::heuristic::{
     goal_relevant, max_relaxed_cost, Combine, Heuristic, RelaxedExploration, RelaxedTask, FF,
 };
@@ -13,18 +15,6 @@ use courtesy_planner::{Grounded, State};
 use wasm_bindgen_test::*;
 
 wasm_bindgen_test_configure!(run_in_browser);
-
-macro_rules! file {
-    ($path:literal) => {
-        include_str!(concat!("../../../", $path))
-    };
-}
-
-fn grounded(domain: &str, problem: &str) -> Grounded {
-    let d = parse_domain(&Source::new("domain", domain)).unwrap();
-    let p = parse_problem(&Source::new("problem", problem), &d).unwrap();
-    Grounded::new(d, p).unwrap()
-}
 
 /// Compares the heuristics along a walk of `steps` random applicable operators; returns how
 /// many operators the restriction left out.

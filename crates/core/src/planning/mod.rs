@@ -169,6 +169,11 @@ pub fn plan_with_effort(
     if goal.holds(state) {
         return (Ok(Plan::default()), effort);
     }
+    // A goal that asks for two facts that never hold together (a box at the pantry and at the
+    // sink) would otherwise cost every stage its whole budget: the relaxation reaches both.
+    if grounded.mutexes().prove_unreachable(state, goal) {
+        return (Err(Failure::Unsolvable), effort);
+    }
     for options in portfolio {
         let result = grounded.search(state, goal, options);
         effort.expanded += result.stats.expanded;
