@@ -92,7 +92,7 @@ impl Grounded {
     }
 
     /// The task's mutexes, proven on first use (a fixpoint over the pairs of facts that share
-    /// their predicate or an argument; a few milliseconds for the worlds' tasks) and kept.
+    /// their predicate or an argument; 40–60 ms for the worlds' tasks) and kept.
     pub fn mutexes(&self) -> &Mutexes {
         self.mutexes.get_or_init(|| Mutexes::of(&self.task))
     }

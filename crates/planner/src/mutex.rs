@@ -7,20 +7,22 @@
 //!
 //! The proof is inductive, as in h² mutex detection but over a set of candidate pairs: the
 //! pairs of facts that share their predicate or an argument (`(at pan1 rack)` and `(at pan1
-//! sink)`, `(holding cook pan1)` and `(at pan1 rack)`, `(lift-at f1)` and `(lift-at f2)`). A candidate survives when it does not hold in the
-//! initial state and no operator can make both facts true from a state where no surviving pair
-//! holds. An operator that may add `p` keeps `{p, q}` apart if it never adds `q` and `q` is
-//! false afterwards: deleted unconditionally, or false before — required false, or mutex with
-//! a fact the operator requires (with the effect's condition, for a conditional one). Pairs
-//! that fail are removed until none does; what is left is an invariant of every state
-//! reachable from a state that respects it ([`Mutexes::respected_by`]).
+//! sink)`, `(holding cook pan1)` and `(at pan1 rack)`, `(lift-at f1)` and `(lift-at f2)`). A
+//! candidate survives when it does not hold in the initial state and no operator can make both
+//! facts true from a state where no surviving pair holds. An operator that may add `p` keeps
+//! `{p, q}` apart if it never adds `q` and `q` is false afterwards: deleted unconditionally, or
+//! false before — required false, or mutex with a fact the operator requires (with the
+//! effect's condition, for a conditional one). Pairs that fail are removed until none does;
+//! what is left is an invariant of every state reachable from a state that respects it
+//! ([`Mutexes::respected_by`]).
 
 use crate::state::State;
 use crate::task::{Conjunction, FactId, Goal, Task};
 use rustc_hash::{FxHashMap, FxHashSet};
 
-/// Candidate pairs (counted with repeats) beyond which the proof is not attempted (the task is then said to have no
-/// mutexes): a bound on the fixpoint's time and memory for tasks far larger than the worlds'.
+/// Candidate pairs (counted with repeats) beyond which the proof is not attempted (the task is
+/// then said to have no mutexes): a bound on the fixpoint's time and memory for tasks far
+/// larger than the worlds'.
 pub const MAX_CANDIDATE_PAIRS: usize = 2_000_000;
 
 /// The fact pairs of a task proven mutually exclusive.
@@ -86,8 +88,8 @@ impl Mutexes {
     }
 }
 
-/// Every pair `(p, q)`, `p < q`, of facts that share their predicate or an argument; none when there are more than
-/// [`MAX_CANDIDATE_PAIRS`].
+/// Every pair `(p, q)`, `p < q`, of facts that share their predicate or an argument; none when
+/// there are more than [`MAX_CANDIDATE_PAIRS`].
 fn candidates(task: &Task) -> Option<FxHashSet<(FactId, FactId)>> {
     let mut by_key: FxHashMap<(&str, bool), Vec<FactId>> = FxHashMap::default();
     for (id, name) in task.facts.iter().enumerate() {
