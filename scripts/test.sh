@@ -8,7 +8,18 @@ cd "$(dirname "$0")/.."
 
 bash .ci/install.sh
 
-echo "== native tests (cargo test --workspace)"
+# Each phase's banner, with how long the one before it took (so a slow phase is seen in the log).
+phase_start=$SECONDS
+phase_name=""
+phase() {
+  if [ -n "$phase_name" ]; then echo "== ($phase_name: $((SECONDS - phase_start)) s)"; fi
+  phase_name=$1
+  phase_start=$SECONDS
+  echo "== $1"
+}
+trap 'if [ -n "$phase_name" ]; then echo "== ($phase_name: $((SECONDS - phase_start)) s)"; fi' EXIT
+
+phase "native tests (cargo test --workspace)"
 cargo test --workspace
 
 # The runner gives each test binary 20 s in all by default; the page's tests step the planner on
@@ -17,16 +28,16 @@ export WASM_BINDGEN_TEST_TIMEOUT="${WASM_BINDGEN_TEST_TIMEOUT:-300}"
 # One build for the three crates' browser tests (planner, core with the learned-model parity
 # test, the web app's components): built together, they share one set of features, so tract
 # is compiled for wasm once.
-echo "== browser tests (wasm-pack test --headless --chrome)"
+phase "browser tests (wasm-pack test --headless --chrome)"
 wasm-pack test --headless --chrome web --package courtesy-planner --package courtesy-core --package courtesy-web
 
-echo "== the trainer's smoke run (models/train/smoke.sh)"
+phase "the trainer's smoke run (models/train/smoke.sh)"
 bash models/train/smoke.sh target/debug/courtesy
 
 # The CLI that `cargo test` built answers the page's scenarios (`cargo run` would build it
 # again with other features).
-echo "== the web app end to end in Chromium (cargo xtask e2e)"
+phase "the web app end to end in Chromium (cargo xtask e2e)"
 cargo xtask e2e --cli target/debug/courtesy
 
-echo "== fuzzing, 60 s per target (scripts/fuzz.sh)"
+phase "fuzzing, 60 s per target (scripts/fuzz.sh)"
 FUZZ_SEED=1 bash scripts/fuzz.sh 60
