@@ -2,7 +2,7 @@
 //! where another robot cannot reach them cost a `help` call, and the myopic baseline leaves
 //! them there. If these tests fail, the domain lost the frictions the paper is about.
 
-use courtesy_core::planning::plan_task;
+use courtesy_core::planning::{plan_task, plan_with_effort, task_search_portfolio, Failure};
 use courtesy_core::{simulate, Myopic, World, WorldKind};
 use courtesy_pddl::{parse_domain, parse_problem};
 use courtesy_planner::Grounded;
@@ -30,6 +30,22 @@ fn serving_food_left_on_the_stove_needs_the_cooks_help() {
 fn robots_not_present_cannot_help() {
     // Without the cook nobody can reach the stove or cook: the server cannot serve at all.
     assert_eq!(fixture_plan("food-on-stove.pddl", Some("cook")), None);
+}
+
+/// A dead end that the delete relaxation misses (the only clean pan is on a dining table, and
+/// nobody present can wash it once it is taken off): the task is proven unsolvable after the
+/// first stage, by h² pair reachability, instead of every stage and the larger retry budget
+/// running to their caps (about 30 s) and reporting a limit.
+#[test]
+fn a_dead_end_the_relaxation_misses_is_proven_unsolvable_without_the_long_searches() {
+    let domain = parse_domain(&read(&root().join("../domains/restaurant/domain.pddl"))).unwrap();
+    let fixture = "fixtures/restaurant/clean-pan-on-a-table-without-the-cleaner.pddl";
+    let problem = parse_problem(&read(&root().join(fixture)), &domain).unwrap();
+    let g = Grounded::new(domain, problem).unwrap();
+    assert_eq!(plan_task(&g, g.init(), g.goal()).unwrap_err(), Failure::Unsolvable);
+    let (result, effort) = plan_with_effort(&g, g.init(), g.goal(), &task_search_portfolio());
+    assert_eq!(result.unwrap_err(), Failure::Unsolvable);
+    assert!(effort.expanded <= 300, "searched past the first stage: {effort:?}");
 }
 
 #[test]

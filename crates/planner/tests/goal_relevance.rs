@@ -7,11 +7,11 @@
 
 mod common;
 
-use common::grounded;
+use common::{grounded, random_walk};
 use courtesy_planner::heuristic::{
     goal_relevant, max_relaxed_cost, Combine, Heuristic, RelaxedExploration, RelaxedTask, FF,
 };
-use courtesy_planner::{Grounded, State};
+use courtesy_planner::Grounded;
 use wasm_bindgen_test::*;
 
 wasm_bindgen_test_configure!(run_in_browser);
@@ -32,22 +32,15 @@ fn same_values_along_a_walk(g: &Grounded, steps: usize) -> usize {
     let mut ff = [FF::new(task, &whole, goal), FF::new(task, &part, goal)];
     let mut add = [&whole, &part].map(|r| RelaxedExploration::new(r, goal, Combine::Add));
     let mut max = [&whole, &part].map(|r| RelaxedExploration::new(r, goal, Combine::Max));
-    let mut state: State = g.init().clone();
     let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
-    for step in 0..steps {
+    for (step, state) in random_walk(g, &mut seed, steps).iter().enumerate() {
         let [a, b] = &mut ff;
-        assert_eq!(a.evaluate(&state), b.evaluate(&state), "h_FF at step {step}");
+        assert_eq!(a.evaluate(state), b.evaluate(state), "h_FF at step {step}");
         assert_eq!(a.preferred(), b.preferred(), "preferred operators at step {step}");
         let [a, b] = &mut add;
-        assert_eq!(a.evaluate(&state), b.evaluate(&state), "h_add at step {step}");
+        assert_eq!(a.evaluate(state), b.evaluate(state), "h_add at step {step}");
         let [a, b] = &mut max;
-        assert_eq!(a.evaluate(&state), b.evaluate(&state), "h_max at step {step}");
-        let applicable: Vec<&_> = task.operators.iter().filter(|o| o.applicable(&state)).collect();
-        if applicable.is_empty() {
-            break;
-        }
-        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        state = applicable[(seed >> 33) as usize % applicable.len()].apply(&state);
+        assert_eq!(a.evaluate(state), b.evaluate(state), "h_max at step {step}");
     }
     relevant.iter().filter(|&&r| !r).count()
 }

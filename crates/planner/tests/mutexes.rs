@@ -6,9 +6,8 @@
 
 mod common;
 
-use common::grounded;
+use common::{breadth_first, grounded, random_walk};
 use courtesy_planner::{Grounded, Mutexes, State};
-use std::collections::{HashSet, VecDeque};
 use wasm_bindgen_test::*;
 
 wasm_bindgen_test_configure!(run_in_browser);
@@ -23,25 +22,6 @@ fn broken_pair(g: &Grounded, m: &Mutexes, s: &State) -> Option<(String, String)>
             .find(|&&q| m.are_mutex(p, q))
             .map(|&q| (facts[p as usize].clone(), facts[q as usize].clone()))
     })
-}
-
-/// Visits up to `bound` states breadth-first from the initial state, asserting that each
-/// respects the mutexes; how many it visited.
-fn respected_breadth_first(g: &Grounded, bound: usize) -> usize {
-    let m = g.mutexes();
-    let task = g.task();
-    let mut seen: HashSet<State> = HashSet::from([g.init().clone()]);
-    let mut queue = VecDeque::from([g.init().clone()]);
-    while let Some(s) = queue.pop_front() {
-        assert!(m.respected_by(&s), "a proven pair holds together: {:?}", broken_pair(g, m, &s));
-        for op in task.operators.iter().filter(|o| o.applicable(&s)) {
-            let next = op.apply(&s);
-            if seen.len() < bound && seen.insert(next.clone()) {
-                queue.push_back(next);
-            }
-        }
-    }
-    seen.len()
 }
 
 fn mutex(g: &Grounded, a: &str, b: &str) -> bool {
@@ -62,7 +42,15 @@ fn proven_pairs_never_hold_together_in_ipc_tasks() {
     ] {
         let g = grounded(domain, problem);
         assert!(!g.mutexes().is_empty(), "no mutex proven in {}", g.problem().name);
-        assert!(respected_breadth_first(&g, 20_000) > 100);
+        let states = breadth_first(&g, 20_000);
+        assert!(states.len() > 100);
+        for s in &states {
+            assert!(
+                g.mutexes().respected_by(s),
+                "a proven pair holds together: {:?}",
+                broken_pair(&g, g.mutexes(), s)
+            );
+        }
     }
     let g = grounded(file!("tests/ipc/gripper/domain.pddl"), file!("tests/ipc/gripper/prob01.pddl"));
     assert!(mutex(&g, "(at ball1 rooma)", "(at ball1 roomb)"));
@@ -96,18 +84,10 @@ fn in_the_restaurant_an_item_is_in_one_place_and_proxies_asking_two_are_unreacha
 
     // Random walks: every state respects the mutexes.
     let m = g.mutexes();
-    let ops = &g.task().operators;
     let mut seed = 0x2545_f491_4f6c_dd1d_u64;
     for _ in 0..20 {
-        let mut s = g.init().clone();
-        for _ in 0..300 {
+        for s in random_walk(&g, &mut seed, 300) {
             assert!(m.respected_by(&s), "a proven pair holds together: {:?}", broken_pair(&g, m, &s));
-            let applicable: Vec<_> = ops.iter().filter(|o| o.applicable(&s)).collect();
-            if applicable.is_empty() {
-                break;
-            }
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            s = applicable[(seed >> 33) as usize % applicable.len()].apply(&s);
         }
     }
 }

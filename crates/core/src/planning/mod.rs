@@ -5,7 +5,9 @@
 use crate::error::CoreError;
 use crate::world::task::Task;
 use crate::world::World;
-use courtesy_planner::{Algorithm, Cost, Goal, Grounded, HeuristicKind, Outcome, Plan, SearchOptions, State};
+use courtesy_planner::{
+    Algorithm, Cost, Goal, Grounded, HeuristicKind, Outcome, PairReachability, Plan, SearchOptions, State,
+};
 use serde::{Deserialize, Serialize};
 use std::time::Duration;
 
@@ -22,8 +24,9 @@ pub const FAILED_TASK_COST: Cost = 4 * HELP_COST;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Failure {
-    /// A search proved that none exists (relaxed reachability, or the whole reachable state
-    /// space searched): nobody present can do some step of it.
+    /// A proof that none exists (relaxed reachability, h² pair reachability, the task's
+    /// mutexes, or the whole reachable state space searched): nobody present can do some step of
+    /// it.
     Unsolvable,
     /// Every search stopped at its limits, the larger budget of [`retry_search_portfolio`]
     /// included: a plan may exist.
@@ -138,6 +141,14 @@ pub fn plan_task(grounded: &Grounded, state: &State, goal: &Goal) -> Result<Plan
     }
 }
 
+/// Whether h² reachability from `state` proves that `goal` has no plan ([`PairReachability`]):
+/// asked of a goal that a portfolio's first stage did not reach, since the dead ends the
+/// relaxation misses (a pan that only a robot who is absent could clean again) would otherwise
+/// spend every later stage's budget, and the larger budget's (about 30 s) after them.
+pub fn pairs_unreachable(grounded: &Grounded, state: &State, goal: &Goal) -> bool {
+    PairReachability::from_state(grounded.task(), state).is_some_and(|r| !r.reaches(goal))
+}
+
 /// Plans `goal` from `state` with each of `portfolio` in turn until one finds a plan or proves
 /// there is none.
 pub fn plan_with(
@@ -174,7 +185,12 @@ pub fn plan_with_effort(
     if grounded.mutexes().prove_unreachable(state, goal) {
         return (Err(Failure::Unsolvable), effort);
     }
-    for options in portfolio {
+    for (stage, options) in portfolio.iter().enumerate() {
+        // A goal the first stage did not reach may be a dead end that the relaxation misses;
+        // proving it costs a few milliseconds, the later stages far more.
+        if stage == 1 && pairs_unreachable(grounded, state, goal) {
+            return (Err(Failure::Unsolvable), effort);
+        }
         let result = grounded.search(state, goal, options);
         effort.expanded += result.stats.expanded;
         effort.evaluated += result.stats.evaluated;

@@ -18,3 +18,41 @@ pub fn grounded(domain: &str, problem: &str) -> Grounded {
     let p = parse_problem(&Source::new("problem", problem), &d).unwrap();
     Grounded::new(d, p).unwrap()
 }
+
+/// The first `steps` states of a walk of random applicable operators from the initial state,
+/// fewer if it meets a state where none applies. The operators are drawn by a linear
+/// congruential generator advanced in `seed`, so a walk is the same natively and in wasm, and
+/// successive walks from one seed differ.
+pub fn random_walk(g: &Grounded, seed: &mut u64, steps: usize) -> Vec<courtesy_planner::State> {
+    let mut states = vec![g.init().clone()];
+    while states.len() < steps {
+        let s = states.last().unwrap();
+        let applicable: Vec<_> = g.task().operators.iter().filter(|o| o.applicable(s)).collect();
+        if applicable.is_empty() {
+            break;
+        }
+        *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        states.push(applicable[(*seed >> 33) as usize % applicable.len()].apply(s));
+    }
+    states
+}
+
+/// Up to `bound` states that breadth-first search reaches from the initial state, in the order
+/// it reaches them.
+#[allow(dead_code)] // Each test file compiles this module apart; not every one walks the space.
+pub fn breadth_first(g: &Grounded, bound: usize) -> Vec<courtesy_planner::State> {
+    let mut seen = std::collections::HashSet::from([g.init().clone()]);
+    let mut order = vec![g.init().clone()];
+    let mut next = 0;
+    while next < order.len() {
+        let s = order[next].clone();
+        next += 1;
+        for op in g.task().operators.iter().filter(|o| o.applicable(&s)) {
+            let t = op.apply(&s);
+            if seen.len() < bound && seen.insert(t.clone()) {
+                order.push(t);
+            }
+        }
+    }
+    order
+}

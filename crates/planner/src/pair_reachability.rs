@@ -1,0 +1,287 @@
+//! h² reachability from a state: the pairs of literals (a fact, or its complement) that some
+//! plan from the state might make true together, so that a goal none of whose alternatives is
+//! pairwise reachable is proven to have no plan.
+//!
+//! The delete relaxation misses dead ends that hinge on one fact destroying another. In the
+//! restaurant without a cleaner, a clean pan left on a dining table can still be filled there,
+//! but taking it off the table makes it dirty and empties it, and nobody can wash it: no plan
+//! cooks in it, yet the relaxation reaches "full pan on the stove", so every search of the
+//! portfolio runs to its caps (30 s for the larger budget) before giving up. Pairs see it:
+//! "held and clean" is never reached, nor "full and on the stove".
+//!
+//! The computation is Haslum and Geffner's h² as a reachability fixpoint, over
+//! approximated for conditional effects (which the worlds' pick and wash have): an operator is
+//! applicable once its precondition is pairwise reachable; it makes reachable every pair of two
+//! literals it may make true (a conditional effect counts once its condition is pairwise
+//! reachable with the precondition), and every pair of such a literal with one that may have
+//! held with the precondition (and the effect's condition) and that the operator does not
+//! surely make false. Every pair true in a state that a plan reaches is then marked, so an
+//! unmarked pair is a proof. It costs a few milliseconds on the worlds' tasks, against the
+//! searches it replaces.
+
+use crate::state::State;
+use crate::task::{Conjunction, FactId, Goal, Task};
+
+/// Literals (twice the facts) beyond which the fixpoint is not attempted (nothing is then
+/// proven): its table of pairs grows with their square (8 MB at this bound).
+pub const MAX_LITERALS: usize = 8192;
+
+/// An operator in literals: fact `f` is literal `f`, its complement literal `n + f`.
+#[derive(Debug, Clone)]
+struct LiteralOperator {
+    pre: Vec<u32>,
+    /// Literals made true unconditionally.
+    effect: Vec<u32>,
+    /// Literals surely false afterwards, whatever the conditional effects do.
+    falsified: Vec<u32>,
+    /// Conditional effects: condition, literals made true.
+    conditional: Vec<(Vec<u32>, Vec<u32>)>,
+}
+
+/// The literal pairs reachable from a state (see the module's documentation).
+#[derive(Debug, Clone)]
+pub struct PairReachability {
+    facts: usize,
+    /// Words per row; row `a` has bit `b` when literals `a` and `b` may hold together (bit `a`:
+    /// when `a` may hold).
+    words: usize,
+    rows: Vec<u64>,
+}
+
+impl PairReachability {
+    /// The pairs reachable from `state` in `task`; `None` for a task of more than
+    /// [`MAX_LITERALS`] literals.
+    pub fn from_state(task: &Task, state: &State) -> Option<PairReachability> {
+        let facts = task.num_facts();
+        if 2 * facts > MAX_LITERALS {
+            return None;
+        }
+        let words = (2 * facts).div_ceil(64);
+        let mut r = PairReachability { facts, words, rows: vec![0; 2 * facts * words] };
+        let holding: Vec<u32> =
+            (0..facts as u32).map(|f| if state.has(f) { f } else { r.complement(f) }).collect();
+        let mut mask = vec![0u64; words];
+        for &l in &holding {
+            mask[l as usize / 64] |= 1 << (l % 64);
+        }
+        for &l in &holding {
+            r.row_mut(l).copy_from_slice(&mask);
+        }
+        let operators: Vec<LiteralOperator> = task.operators.iter().map(|o| r.literal_operator(o)).collect();
+        while r.apply_all(&operators) {}
+        Some(r)
+    }
+
+    /// Whether literals `a` and `b` may hold together (`a == b`: whether `a` may hold).
+    pub fn pair(&self, a: u32, b: u32) -> bool {
+        self.row(a)[b as usize / 64] >> (b % 64) & 1 == 1
+    }
+
+    /// Whether every pair of `c`'s literals is reachable.
+    pub fn reaches_conjunction(&self, c: &Conjunction) -> bool {
+        let lits = self.literals(&c.pos, &c.neg);
+        lits.iter().enumerate().all(|(i, &a)| lits[i..].iter().all(|&b| self.pair(a, b)))
+    }
+
+    /// Whether some alternative of `goal` is pairwise reachable; `false` proves it has no plan.
+    pub fn reaches(&self, goal: &Goal) -> bool {
+        goal.alternatives.iter().any(|c| self.reaches_conjunction(c))
+    }
+
+    /// The literal of fact `f` being false.
+    fn complement(&self, l: u32) -> u32 {
+        let n = self.facts as u32;
+        if l < n {
+            l + n
+        } else {
+            l - n
+        }
+    }
+
+    fn literals(&self, pos: &[FactId], neg: &[FactId]) -> Vec<u32> {
+        let n = self.facts as u32;
+        let mut v: Vec<u32> = pos.iter().copied().chain(neg.iter().map(|&f| n + f)).collect();
+        v.sort_unstable();
+        v.dedup();
+        v
+    }
+
+    fn literal_operator(&self, o: &crate::task::Operator) -> LiteralOperator {
+        let n = self.facts as u32;
+        let conditional_adds: Vec<FactId> =
+            o.conditional.iter().flat_map(|c| c.add.iter().copied()).collect();
+        // A fact both added and deleted stays true.
+        let deleted =
+            |del: &[FactId]| -> Vec<FactId> { del.iter().copied().filter(|f| !o.add.contains(f)).collect() };
+        let effect = self.literals(&o.add, &deleted(&o.del));
+        let mut falsified: Vec<u32> = o.add.iter().map(|&f| n + f).collect();
+        falsified.extend(deleted(&o.del).into_iter().filter(|f| !conditional_adds.contains(f)));
+        let conditional = o
+            .conditional
+            .iter()
+            .map(|c| {
+                (self.literals(&c.condition.pos, &c.condition.neg), self.literals(&c.add, &deleted(&c.del)))
+            })
+            .filter(|(_, e)| !e.is_empty())
+            .collect();
+        LiteralOperator { pre: self.literals(&o.pre.pos, &o.pre.neg), effect, falsified, conditional }
+    }
+
+    fn row(&self, l: u32) -> &[u64] {
+        &self.rows[l as usize * self.words..(l as usize + 1) * self.words]
+    }
+
+    fn row_mut(&mut self, l: u32) -> &mut [u64] {
+        &mut self.rows[l as usize * self.words..(l as usize + 1) * self.words]
+    }
+
+    fn set(&mut self, a: u32, b: u32) {
+        let w = self.words;
+        self.rows[a as usize * w + b as usize / 64] |= 1 << (b % 64);
+        self.rows[b as usize * w + a as usize / 64] |= 1 << (a % 64);
+    }
+
+    /// Whether every pair of `lits` is reachable.
+    fn pairwise(&self, lits: &[u32]) -> bool {
+        lits.iter().enumerate().all(|(i, &a)| lits[i..].iter().all(|&b| self.pair(a, b)))
+    }
+
+    /// The literals that may hold together with all of `lits` (the reachable ones if empty).
+    fn compatible(&self, lits: &[u32], into: &mut [u64]) {
+        if lits.is_empty() {
+            into.fill(0);
+            for l in 0..2 * self.facts as u32 {
+                if self.pair(l, l) {
+                    into[l as usize / 64] |= 1 << (l % 64);
+                }
+            }
+            return;
+        }
+        into.copy_from_slice(self.row(lits[0]));
+        for &l in &lits[1..] {
+            for (x, y) in into.iter_mut().zip(self.row(l)) {
+                *x &= y;
+            }
+        }
+    }
+
+    /// One pass over the operators; whether any pair became reachable.
+    fn apply_all(&mut self, operators: &[LiteralOperator]) -> bool {
+        let mut changed = false;
+        let mut kept = vec![0u64; self.words];
+        let mut with_condition = vec![0u64; self.words];
+        let mut made: Vec<u32> = Vec::new();
+        for o in operators {
+            if !self.pairwise(&o.pre) {
+                continue;
+            }
+            // What may still hold afterwards: held with the precondition, not surely made false.
+            self.compatible(&o.pre, &mut kept);
+            for &l in &o.falsified {
+                kept[l as usize / 64] &= !(1 << (l % 64));
+            }
+            made.clear();
+            changed |= self.make_true(&o.effect, &kept);
+            made.extend_from_slice(&o.effect);
+            for (condition, effect) in &o.conditional {
+                let with_pre: Vec<u32> = {
+                    let mut v = o.pre.clone();
+                    v.extend_from_slice(condition);
+                    v.sort_unstable();
+                    v.dedup();
+                    v
+                };
+                if !self.pairwise(&with_pre) {
+                    continue;
+                }
+                self.compatible(condition, &mut with_condition);
+                for (x, y) in with_condition.iter_mut().zip(&kept) {
+                    *x &= y;
+                }
+                changed |= self.make_true(effect, &with_condition);
+                made.extend_from_slice(effect);
+            }
+            // Two literals the operator may make true together.
+            for (i, &a) in made.iter().enumerate() {
+                for &b in &made[i + 1..] {
+                    if b != self.complement(a) && !self.pair(a, b) {
+                        self.set(a, b);
+                        changed = true;
+                    }
+                }
+            }
+        }
+        changed
+    }
+
+    /// Marks each of `effect` reachable, together with every literal of `kept`; whether any
+    /// pair was new.
+    fn make_true(&mut self, effect: &[u32], kept: &[u64]) -> bool {
+        let mut changed = false;
+        for &e in effect {
+            if !self.pair(e, e) {
+                self.set(e, e);
+                changed = true;
+            }
+            let not_e = self.complement(e);
+            for (w, &k) in kept.iter().enumerate() {
+                let mut new = k & !self.row(e)[w];
+                if w == not_e as usize / 64 {
+                    new &= !(1 << (not_e % 64));
+                }
+                while new != 0 {
+                    let b = (w * 64) as u32 + new.trailing_zeros();
+                    new &= new - 1;
+                    self.set(e, b);
+                    changed = true;
+                }
+            }
+        }
+        changed
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::task::Operator;
+
+    fn op(pre: &[FactId], add: &[FactId], del: &[FactId]) -> Operator {
+        Operator {
+            name: "(op)".into(),
+            pre: Conjunction { pos: pre.to_vec(), neg: Vec::new() },
+            add: add.to_vec(),
+            del: del.to_vec(),
+            conditional: Vec::new(),
+            cost: 1,
+        }
+    }
+
+    /// Facts 0 "clean", 1 "held", 2 "full". Picking up (needs nothing) makes the item dirty;
+    /// filling needs it clean and not held. No plan has it held and full, though each alone is
+    /// reachable, and the relaxation reaches both.
+    #[test]
+    fn a_pair_that_one_fact_destroys_is_not_reached() {
+        let task = Task {
+            facts: vec!["(clean)".into(), "(held)".into(), "(full)".into()],
+            operators: vec![
+                op(&[], &[1], &[0, 2]),
+                Operator { pre: Conjunction { pos: vec![0], neg: vec![1] }, ..op(&[], &[2], &[]) },
+            ],
+            init: State::empty(3),
+            goal: Goal::all_of(vec![1, 2]),
+            has_costs: false,
+        };
+        let mut s = State::empty(3);
+        s.insert(0);
+        let r = PairReachability::from_state(&task, &s).unwrap();
+        assert!(r.pair(1, 1) && r.pair(2, 2) && r.pair(0, 2));
+        assert!(!r.pair(1, 2), "held and full");
+        assert!(!r.reaches(&Goal::all_of(vec![1, 2])));
+        assert!(r.reaches(&Goal::all_of(vec![0, 2])));
+        // From a state where it is already both, the pair holds.
+        s.insert(1);
+        s.insert(2);
+        assert!(PairReachability::from_state(&task, &s).unwrap().reaches(&Goal::all_of(vec![1, 2])));
+    }
+}
