@@ -20,7 +20,7 @@ shift || true
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=(pddl scenario edits)
 
-command -v cargo-fuzz >/dev/null || cargo install cargo-fuzz --locked --version 0.13.2
+command -v cargo-fuzz >/dev/null || cargo install cargo-fuzz --locked --version 0.13.2 --debug
 
 # Seeds: every fixture problem on its own (read against the fixed kitchen domain) and every IPC
 # task as domain NUL problem; scenario links of the docs and tests; a few edit byte strings.
