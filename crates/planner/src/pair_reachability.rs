@@ -20,7 +20,7 @@
 //! searches it replaces.
 
 use crate::state::State;
-use crate::task::{Conjunction, FactId, Goal, Task};
+use crate::task::{literal_ids, Conjunction, FactId, Goal, Operator, Task};
 
 /// Literals (twice the facts) beyond which the fixpoint is not attempted (nothing is then
 /// proven): its table of pairs grows with their square (8 MB at this bound).
@@ -34,8 +34,19 @@ struct LiteralOperator {
     effect: Vec<u32>,
     /// Literals surely false afterwards, whatever the conditional effects do.
     falsified: Vec<u32>,
-    /// Conditional effects: condition, literals made true.
-    conditional: Vec<(Vec<u32>, Vec<u32>)>,
+    /// Conditional effects that make something true.
+    conditional: Vec<LiteralEffect>,
+}
+
+/// A conditional effect in literals.
+#[derive(Debug, Clone)]
+struct LiteralEffect {
+    condition: Vec<u32>,
+    /// The condition and the operator's precondition together: what must be pairwise
+    /// reachable for the effect to fire.
+    with_pre: Vec<u32>,
+    /// Literals made true.
+    effect: Vec<u32>,
 }
 
 /// The literal pairs reachable from a state (see the module's documentation).
@@ -79,8 +90,7 @@ impl PairReachability {
 
     /// Whether every pair of `c`'s literals is reachable.
     pub fn reaches_conjunction(&self, c: &Conjunction) -> bool {
-        let lits = self.literals(&c.pos, &c.neg);
-        lits.iter().enumerate().all(|(i, &a)| lits[i..].iter().all(|&b| self.pair(a, b)))
+        self.pairwise(&self.literals(&c.pos, &c.neg))
     }
 
     /// Whether some alternative of `goal` is pairwise reachable; `false` proves it has no plan.
@@ -99,14 +109,10 @@ impl PairReachability {
     }
 
     fn literals(&self, pos: &[FactId], neg: &[FactId]) -> Vec<u32> {
-        let n = self.facts as u32;
-        let mut v: Vec<u32> = pos.iter().copied().chain(neg.iter().map(|&f| n + f)).collect();
-        v.sort_unstable();
-        v.dedup();
-        v
+        literal_ids(self.facts, pos, neg)
     }
 
-    fn literal_operator(&self, o: &crate::task::Operator) -> LiteralOperator {
+    fn literal_operator(&self, o: &Operator) -> LiteralOperator {
         let n = self.facts as u32;
         let conditional_adds: Vec<FactId> =
             o.conditional.iter().flat_map(|c| c.add.iter().copied()).collect();
@@ -116,15 +122,20 @@ impl PairReachability {
         let effect = self.literals(&o.add, &deleted(&o.del));
         let mut falsified: Vec<u32> = o.add.iter().map(|&f| n + f).collect();
         falsified.extend(deleted(&o.del).into_iter().filter(|f| !conditional_adds.contains(f)));
+        let pre = self.literals(&o.pre.pos, &o.pre.neg);
         let conditional = o
             .conditional
             .iter()
             .map(|c| {
-                (self.literals(&c.condition.pos, &c.condition.neg), self.literals(&c.add, &deleted(&c.del)))
+                let condition = self.literals(&c.condition.pos, &c.condition.neg);
+                let mut with_pre: Vec<u32> = pre.iter().chain(&condition).copied().collect();
+                with_pre.sort_unstable();
+                with_pre.dedup();
+                LiteralEffect { condition, with_pre, effect: self.literals(&c.add, &deleted(&c.del)) }
             })
-            .filter(|(_, e)| !e.is_empty())
+            .filter(|c| !c.effect.is_empty())
             .collect();
-        LiteralOperator { pre: self.literals(&o.pre.pos, &o.pre.neg), effect, falsified, conditional }
+        LiteralOperator { pre, effect, falsified, conditional }
     }
 
     fn row(&self, l: u32) -> &[u64] {
@@ -183,23 +194,16 @@ impl PairReachability {
             made.clear();
             changed |= self.make_true(&o.effect, &kept);
             made.extend_from_slice(&o.effect);
-            for (condition, effect) in &o.conditional {
-                let with_pre: Vec<u32> = {
-                    let mut v = o.pre.clone();
-                    v.extend_from_slice(condition);
-                    v.sort_unstable();
-                    v.dedup();
-                    v
-                };
-                if !self.pairwise(&with_pre) {
+            for c in &o.conditional {
+                if !self.pairwise(&c.with_pre) {
                     continue;
                 }
-                self.compatible(condition, &mut with_condition);
+                self.compatible(&c.condition, &mut with_condition);
                 for (x, y) in with_condition.iter_mut().zip(&kept) {
                     *x &= y;
                 }
-                changed |= self.make_true(effect, &with_condition);
-                made.extend_from_slice(effect);
+                changed |= self.make_true(&c.effect, &with_condition);
+                made.extend_from_slice(&c.effect);
             }
             // Two literals the operator may make true together.
             for (i, &a) in made.iter().enumerate() {
@@ -244,7 +248,6 @@ impl PairReachability {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::task::Operator;
 
     fn op(pre: &[FactId], add: &[FactId], del: &[FactId]) -> Operator {
         Operator {

@@ -26,6 +26,17 @@ impl Conjunction {
     }
 }
 
+/// Literals as one index space over a task of `num_facts` facts, sorted and without repeats:
+/// fact `f` is `f`, "not f" is `num_facts + f`. The delete relaxation's complement facts and h²'s
+/// literal pairs both count this way.
+pub(crate) fn literal_ids(num_facts: usize, pos: &[FactId], neg: &[FactId]) -> Vec<FactId> {
+    let n = num_facts as FactId;
+    let mut v: Vec<FactId> = pos.iter().copied().chain(neg.iter().map(|&f| n + f)).collect();
+    v.sort_unstable();
+    v.dedup();
+    v
+}
+
 /// A goal in disjunctive normal form: reached when any alternative holds. Existential goals
 /// ("some mug holds milk") become one alternative per witness.
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]

@@ -10,7 +10,7 @@
 
 use super::Heuristic;
 use crate::state::State;
-use crate::task::{Cost, FactId, Goal, OpId, Task};
+use crate::task::{literal_ids, Cost, FactId, Goal, OpId, Task};
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
@@ -61,13 +61,7 @@ impl RelaxedTask {
             pre_count: Vec::new(),
             max_cost: 0,
         };
-        let n = task.num_facts() as FactId;
-        let literals = |pos: &[FactId], neg: &[FactId]| -> Vec<FactId> {
-            let mut v: Vec<FactId> = pos.iter().copied().chain(neg.iter().map(|&f| n + f)).collect();
-            v.sort_unstable();
-            v.dedup();
-            v
-        };
+        let literals = |pos: &[FactId], neg: &[FactId]| literal_ids(task.num_facts(), pos, neg);
         for (i, o) in task.operators.iter().enumerate().filter(|(i, _)| keep[*i]) {
             let mut push = |pre: Vec<FactId>, add: &[FactId], del: &[FactId]| {
                 if !changes_something(add, del) {
