@@ -8,14 +8,20 @@ use courtesy_pddl::{parse_domain, parse_problem};
 use courtesy_planner::Grounded;
 use courtesy_scenarios::{read, root};
 
-fn fixture_plan(problem: &str, drop_present: Option<&str>) -> Option<Vec<String>> {
+/// The restaurant problem `fixtures/restaurant/<problem>` grounded, without `drop_present`'s
+/// `(present ...)` fact if one is named.
+fn fixture(problem: &str, drop_present: Option<&str>) -> Grounded {
     let domain = parse_domain(&read(&root().join("../domains/restaurant/domain.pddl"))).unwrap();
     let mut problem =
         parse_problem(&read(&root().join("fixtures/restaurant").join(problem)), &domain).unwrap();
     if let Some(robot) = drop_present {
         problem.init.retain(|a| !(a.predicate == "present" && a.to_string() == format!("(present {robot})")));
     }
-    let g = Grounded::new(domain, problem).unwrap();
+    Grounded::new(domain, problem).unwrap()
+}
+
+fn fixture_plan(problem: &str, drop_present: Option<&str>) -> Option<Vec<String>> {
+    let g = fixture(problem, drop_present);
     let plan = plan_task(&g, g.init(), g.goal()).ok()?;
     Some(plan.names(g.task()).into_iter().map(str::to_string).collect())
 }
@@ -38,10 +44,7 @@ fn robots_not_present_cannot_help() {
 /// running to their caps (about 30 s) and reporting a limit.
 #[test]
 fn a_dead_end_the_relaxation_misses_is_proven_unsolvable_without_the_long_searches() {
-    let domain = parse_domain(&read(&root().join("../domains/restaurant/domain.pddl"))).unwrap();
-    let fixture = "fixtures/restaurant/clean-pan-on-a-table-without-the-cleaner.pddl";
-    let problem = parse_problem(&read(&root().join(fixture)), &domain).unwrap();
-    let g = Grounded::new(domain, problem).unwrap();
+    let g = fixture("clean-pan-on-a-table-without-the-cleaner.pddl", None);
     assert_eq!(plan_task(&g, g.init(), g.goal()).unwrap_err(), Failure::Unsolvable);
     let (result, effort) = plan_with_effort(&g, g.init(), g.goal(), &task_search_portfolio());
     assert_eq!(result.unwrap_err(), Failure::Unsolvable);

@@ -31,15 +31,7 @@ fn mutex(g: &Grounded, a: &str, b: &str) -> bool {
 
 #[wasm_bindgen_test(unsupported = test)]
 fn proven_pairs_never_hold_together_in_ipc_tasks() {
-    for (domain, problem) in [
-        (file!("tests/ipc/gripper/domain.pddl"), file!("tests/ipc/gripper/prob01.pddl")),
-        (file!("tests/ipc/blocks/domain.pddl"), file!("tests/ipc/blocks/probBLOCKS-4-0.pddl")),
-        (file!("tests/ipc/miconic-fulladl/domain.pddl"), file!("tests/ipc/miconic-fulladl/f5-0.pddl")),
-        (
-            file!("tests/ipc/elevators-opt08-strips/domain.pddl"),
-            file!("tests/ipc/elevators-opt08-strips/p01.pddl"),
-        ),
-    ] {
+    for (domain, problem) in four_ipc_tasks!() {
         let g = grounded(domain, problem);
         assert!(!g.mutexes().is_empty(), "no mutex proven in {}", g.problem().name);
         let states = breadth_first(&g, 20_000);

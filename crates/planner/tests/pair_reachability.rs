@@ -27,15 +27,7 @@ fn unmarked_pair(g: &Grounded, r: &PairReachability, s: &State) -> Option<(Strin
 
 #[wasm_bindgen_test(unsupported = test)]
 fn every_pair_of_a_reached_state_is_marked_in_ipc_tasks() {
-    for (domain, problem) in [
-        (file!("tests/ipc/gripper/domain.pddl"), file!("tests/ipc/gripper/prob01.pddl")),
-        (file!("tests/ipc/blocks/domain.pddl"), file!("tests/ipc/blocks/probBLOCKS-4-0.pddl")),
-        (file!("tests/ipc/miconic-fulladl/domain.pddl"), file!("tests/ipc/miconic-fulladl/f5-0.pddl")),
-        (
-            file!("tests/ipc/elevators-opt08-strips/domain.pddl"),
-            file!("tests/ipc/elevators-opt08-strips/p01.pddl"),
-        ),
-    ] {
+    for (domain, problem) in four_ipc_tasks!() {
         let g = grounded(domain, problem);
         let r = PairReachability::from_state(g.task(), g.init()).unwrap();
         let states = breadth_first(&g, 5_000);

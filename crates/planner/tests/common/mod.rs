@@ -12,6 +12,24 @@ macro_rules! file {
     };
 }
 
+/// Four IPC tasks, as (domain, problem) texts, whose every reachable state the pair and mutex
+/// proofs are checked against: conditional effects (miconic-fulladl), action costs
+/// (elevators), and two small classics. A macro, so that `file!` resolves from the test file.
+#[macro_export]
+macro_rules! four_ipc_tasks {
+    () => {
+        [
+            (file!("tests/ipc/gripper/domain.pddl"), file!("tests/ipc/gripper/prob01.pddl")),
+            (file!("tests/ipc/blocks/domain.pddl"), file!("tests/ipc/blocks/probBLOCKS-4-0.pddl")),
+            (file!("tests/ipc/miconic-fulladl/domain.pddl"), file!("tests/ipc/miconic-fulladl/f5-0.pddl")),
+            (
+                file!("tests/ipc/elevators-opt08-strips/domain.pddl"),
+                file!("tests/ipc/elevators-opt08-strips/p01.pddl"),
+            ),
+        ]
+    };
+}
+
 /// The grounded task of a domain and a problem given as text.
 pub fn grounded(domain: &str, problem: &str) -> Grounded {
     let d = parse_domain(&Source::new("domain", domain)).unwrap();
