@@ -7,9 +7,9 @@
 
 mod common;
 
-use common::{grounded, random_walk};
+use common::{assert_same_heuristic, grounded, random_walk};
 use courtesy_planner::heuristic::{
-    goal_relevant, max_relaxed_cost, Combine, Heuristic, RelaxedExploration, RelaxedTask, FF,
+    goal_relevant, max_relaxed_cost, Combine, RelaxedExploration, RelaxedTask, FF,
 };
 use courtesy_planner::Grounded;
 use wasm_bindgen_test::*;
@@ -34,13 +34,9 @@ fn same_values_along_a_walk(g: &Grounded, steps: usize) -> usize {
     let mut max = [&whole, &part].map(|r| RelaxedExploration::new(r, goal, Combine::Max));
     let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
     for (step, state) in random_walk(g, &mut seed, steps).iter().enumerate() {
-        let [a, b] = &mut ff;
-        assert_eq!(a.evaluate(state), b.evaluate(state), "h_FF at step {step}");
-        assert_eq!(a.preferred(), b.preferred(), "preferred operators at step {step}");
-        let [a, b] = &mut add;
-        assert_eq!(a.evaluate(state), b.evaluate(state), "h_add at step {step}");
-        let [a, b] = &mut max;
-        assert_eq!(a.evaluate(state), b.evaluate(state), "h_max at step {step}");
+        assert_same_heuristic(&mut ff, state, "h_FF at step", step);
+        assert_same_heuristic(&mut add, state, "h_add at step", step);
+        assert_same_heuristic(&mut max, state, "h_max at step", step);
     }
     relevant.iter().filter(|&&r| !r).count()
 }

@@ -31,6 +31,13 @@ impl<'t> FF<'t> {
             preferred: Vec::new(),
         }
     }
+
+    /// The same heuristic over the exploration as it was before it started from what changed
+    /// ([`RelaxedExploration::settling_everything_from_the_queue`]): the reference.
+    pub fn settling_everything_from_the_queue(mut self) -> Self {
+        self.exploration = self.exploration.settling_everything_from_the_queue();
+        self
+    }
 }
 
 impl Heuristic for FF<'_> {

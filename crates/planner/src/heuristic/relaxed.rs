@@ -34,8 +34,21 @@ pub struct RelaxedTask {
     watch_start: Vec<u32>,
     watch: Vec<u32>,
     no_pre: Vec<u32>,
-    pre_count: Vec<u32>,
+    /// Each unary operator's [`Pending`] before an exploration: all its preconditions left.
+    initial_pending: Vec<Pending>,
+    /// The unary operators with preconditions, in the order the exploration fires those whose
+    /// preconditions all hold in the state it starts from ([`RelaxedTask::start_order`]).
+    start_order: Vec<u32>,
+    min_cost: Cost,
     max_cost: Cost,
+}
+
+/// What a unary operator waits for during an exploration: how many of its preconditions are
+/// not yet reached, and their costs so far (summed for h_add, their maximum for h_max).
+#[derive(Debug, Clone, Copy, Default)]
+struct Pending {
+    unsatisfied: u32,
+    accumulated: Cost,
 }
 
 impl RelaxedTask {
@@ -58,7 +71,9 @@ impl RelaxedTask {
             watch_start: Vec::new(),
             watch: Vec::new(),
             no_pre: Vec::new(),
-            pre_count: Vec::new(),
+            initial_pending: Vec::new(),
+            start_order: Vec::new(),
+            min_cost: 0,
             max_cost: 0,
         };
         let literals = |pos: &[FactId], neg: &[FactId]| literal_ids(task.num_facts(), pos, neg);
@@ -84,8 +99,11 @@ impl RelaxedTask {
                 push(pre, &c.add, &c.del);
             }
         }
-        r.pre_count = r.pre_start.windows(2).map(|w| w[1] - w[0]).collect();
+        r.initial_pending =
+            r.pre_start.windows(2).map(|w| Pending { unsatisfied: w[1] - w[0], accumulated: 0 }).collect();
         r.max_cost = r.cost.iter().copied().max().unwrap_or(0);
+        r.min_cost = r.cost.iter().copied().min().unwrap_or(0);
+        r.start_order = r.start_order();
         let size = 2 * r.num_facts;
         let mut counts = vec![0u32; size + 1];
         for &f in &r.pre {
@@ -108,6 +126,21 @@ impl RelaxedTask {
             }
         }
         r
+    }
+
+    /// The order in which the exploration, settling the start's facts from its bucket queue
+    /// (a stack: the facts pushed in increasing order come out in decreasing order, each true
+    /// one as fact f or its complement n + f), fires the operators whose preconditions all hold
+    /// there: an operator fires when its precondition on the lowest fact is settled, and the
+    /// operators waiting on one fact fire in increasing order. With no operator of cost 0
+    /// nothing else is settled at cost 0 in between, so the order depends on no state.
+    fn start_order(&self) -> Vec<u32> {
+        let n = self.num_facts as FactId;
+        let last_settled = |u: u32| self.pre_of(u).iter().map(|&l| l % n).min();
+        let mut order: Vec<(FactId, u32)> =
+            (0..self.op.len() as u32).filter_map(|u| last_settled(u).map(|f| (f, u))).collect();
+        order.sort_unstable_by_key(|&(f, u)| (Reverse(f), u));
+        order.into_iter().map(|(_, u)| u).collect()
     }
 
     /// The same relaxation choosing its exploration's queue as one whose dearest operator
@@ -312,8 +345,8 @@ pub struct RelaxedExploration<'t> {
     pub(crate) fact_cost: Vec<Cost>,
     /// The unary operator that first reached each fact at its final cost (h_add's best supporter).
     pub(crate) reached_by: Vec<u32>,
-    unsatisfied: Vec<u32>,
-    accumulated: Vec<Cost>,
+    /// Per unary operator, what its preconditions have left and what they have cost so far.
+    pending: Vec<Pending>,
     queue: Queue,
     /// Each goal alternative as relaxed facts.
     pub(crate) goal_facts: Vec<Vec<FactId>>,
@@ -321,6 +354,53 @@ pub struct RelaxedExploration<'t> {
     alternatives_of: Vec<Vec<u32>>,
     /// Per alternative, how many of its facts have yet to be settled in this exploration.
     unsettled: Vec<u32>,
+    /// The goal's literals, each once.
+    goal_literals: Vec<FactId>,
+    /// Each unary operator's adds that can matter to the goal ([`Effects::that_matter`]).
+    effects: Effects,
+    /// What the last exploration started from, kept so that the next one can start from the
+    /// facts that changed; `None` when the start is settled from the queue.
+    start: Option<Start>,
+}
+
+/// The adds of each unary operator, `add[start[u]..start[u + 1]]`.
+#[derive(Debug, Clone)]
+struct Effects {
+    start: Vec<u32>,
+    add: Vec<FactId>,
+}
+
+impl Effects {
+    /// The adds of `r`'s operators that some operator's precondition or `goal_literals` names,
+    /// or all of them when the goal names no literal. Reaching any other literal changes nothing: it
+    /// fires no operator and settles no goal, and once the goal's bound is passed every later
+    /// literal stops the exploration as it would have, so every cost and supporter that a
+    /// heuristic reads is the same, with fewer literals through the queue (complements that
+    /// deletes add, say, that no negative precondition names).
+    fn that_matter(r: &RelaxedTask, goal_literals: &[FactId]) -> Effects {
+        let watched = |l: FactId| r.watch_start[l as usize + 1] > r.watch_start[l as usize];
+        let matters =
+            |l: &FactId| goal_literals.is_empty() || watched(*l) || goal_literals.binary_search(l).is_ok();
+        let mut e = Effects { start: vec![0], add: Vec::with_capacity(r.eff.len()) };
+        for u in 0..r.op.len() as u32 {
+            e.add.extend(r.effects_of(u).iter().filter(|l| matters(l)));
+            e.start.push(e.add.len() as u32);
+        }
+        e
+    }
+
+    #[inline]
+    fn of(&self, u: u32) -> &[FactId] {
+        &self.add[self.start[u as usize] as usize..self.start[u as usize + 1] as usize]
+    }
+}
+
+/// The start of the last exploration: its state's words (empty before the first), and how many
+/// preconditions of each unary operator are false in it.
+#[derive(Debug, Clone, Default)]
+struct Start {
+    words: Vec<u64>,
+    unsatisfied: Vec<u32>,
 }
 
 impl<'t> RelaxedExploration<'t> {
@@ -337,14 +417,19 @@ impl<'t> RelaxedExploration<'t> {
                 }
             }
         }
+        let mut goal_literals: Vec<FactId> = goal_facts.iter().flatten().copied().collect();
+        goal_literals.sort_unstable();
+        goal_literals.dedup();
         RelaxedExploration {
             relaxed,
             goal,
             combine,
+            effects: Effects::that_matter(relaxed, &goal_literals),
+            goal_literals,
+            start: Some(Start::default()),
             fact_cost: vec![INFINITE; size],
             reached_by: vec![u32::MAX; size],
-            unsatisfied: vec![0; relaxed.op.len()],
-            accumulated: vec![0; relaxed.op.len()],
+            pending: vec![Pending::default(); relaxed.op.len()],
             queue: if relaxed.max_cost <= BUCKET_COST_LIMIT {
                 Queue::Buckets { buckets: Vec::new(), current: 0, top: 0 }
             } else {
@@ -354,6 +439,15 @@ impl<'t> RelaxedExploration<'t> {
             goal_facts,
             alternatives_of,
         }
+    }
+
+    /// The exploration as it was before it started from what changed and followed only the
+    /// literals that matter: every fact of each state settled from the queue, every literal
+    /// followed. The reference that [`explore`](Self::explore) is tested against.
+    pub fn settling_everything_from_the_queue(mut self) -> Self {
+        self.start = None;
+        self.effects = Effects::that_matter(self.relaxed, &[]);
+        self
     }
 
     /// Computes the relaxed cost of every fact from `state` that can matter for the goal: the
@@ -372,30 +466,31 @@ impl<'t> RelaxedExploration<'t> {
     /// operator's watchers keeps them in registers: it is where most planning time goes.
     fn explore_combining<const ADD: bool>(&mut self, state: &State) {
         let r = self.relaxed;
+        let incremental = self.starts_from_what_changed(state);
         let RelaxedExploration {
             fact_cost,
             reached_by,
-            unsatisfied,
-            accumulated,
+            pending,
             queue,
             goal_facts,
             alternatives_of,
             unsettled,
+            goal_literals,
+            effects,
+            start,
             ..
         } = self;
+        // Slices, not vectors: a store through one vector's buffer would otherwise make the
+        // compiler reload every other vector's pointer and length on each watcher visited.
+        let (fact_cost, reached_by, pending) =
+            (fact_cost.as_mut_slice(), reached_by.as_mut_slice(), pending.as_mut_slice());
         fact_cost.fill(INFINITE);
         reached_by.fill(u32::MAX);
-        accumulated.fill(0);
-        unsatisfied.copy_from_slice(&r.pre_count);
         queue.clear();
         let n = r.num_facts;
         for f in 0..n {
             let relaxed_fact = if state.has(f as FactId) { f } else { n + f };
             fact_cost[relaxed_fact] = 0;
-            queue.push(0, relaxed_fact as FactId);
-        }
-        for &u in &r.no_pre {
-            relax(r, u, r.cost[u as usize], fact_cost, reached_by, queue);
         }
         for (left, alt) in unsettled.iter_mut().zip(goal_facts.iter()) {
             *left = alt.len() as u32;
@@ -403,6 +498,38 @@ impl<'t> RelaxedExploration<'t> {
         let stops = !goal_facts.is_empty();
         let mut open_alternatives = goal_facts.iter().filter(|alt| !alt.is_empty()).count();
         let mut best_settled = if open_alternatives < goal_facts.len() { 0 } else { INFINITE };
+        match start.as_mut().filter(|_| incremental) {
+            // What settling the start's facts from the queue would leave, without the queue:
+            // each operator's count of false preconditions, kept from the last start and
+            // corrected for the facts that changed (the goal's true literals are counted off
+            // and the operators that hold fired below, after those without preconditions).
+            Some(start) => {
+                start.update(r, state);
+                for (p, &left) in pending.iter_mut().zip(&start.unsatisfied) {
+                    *p = Pending { unsatisfied: left, accumulated: 0 };
+                }
+            }
+            None => {
+                pending.copy_from_slice(&r.initial_pending);
+                for f in 0..n {
+                    queue.push(0, if state.has(f as FactId) { f } else { n + f } as FactId);
+                }
+            }
+        }
+        for &u in &r.no_pre {
+            relax(effects.of(u), u, r.cost[u as usize], fact_cost, reached_by, queue);
+        }
+        if incremental {
+            for &l in goal_literals.iter().filter(|&&l| r.holds(state, l)) {
+                alternatives_of[l as usize].iter().for_each(|&a| unsettled[a as usize] -= 1);
+            }
+            // In the order the queue would fire them.
+            for &u in &r.start_order {
+                if pending[u as usize].unsatisfied == 0 {
+                    relax(effects.of(u), u, r.cost[u as usize], fact_cost, reached_by, queue);
+                }
+            }
+        }
         while let Some((c, f)) = queue.pop() {
             if c > fact_cost[f as usize] {
                 continue;
@@ -422,19 +549,35 @@ impl<'t> RelaxedExploration<'t> {
                 break;
             }
             for &u in r.watchers(f) {
-                let ui = u as usize;
-                let so_far = if ADD { accumulated[ui].saturating_add(c) } else { accumulated[ui].max(c) };
-                accumulated[ui] = so_far;
-                unsatisfied[ui] -= 1;
-                if unsatisfied[ui] == 0 {
-                    relax(r, u, so_far.saturating_add(r.cost[ui]), fact_cost, reached_by, queue);
+                let p = &mut pending[u as usize];
+                p.accumulated = if ADD { p.accumulated.saturating_add(c) } else { p.accumulated.max(c) };
+                p.unsatisfied -= 1;
+                if p.unsatisfied == 0 {
+                    let cost = p.accumulated.saturating_add(r.cost[u as usize]);
+                    relax(effects.of(u), u, cost, fact_cost, reached_by, queue);
                 }
             }
         }
     }
 
+    /// Whether exploring `state` starts from the facts that changed since the last state
+    /// explored rather than settling every fact of `state` from the queue: it gives the same
+    /// costs and supporters when the queue is a bucket queue (a heap settles cost 0 in another
+    /// order), no operator costs 0 (none then fires at cost 0 between the start's facts), and no
+    /// goal alternative holds or is empty (settling one stops the exploration, or lowers its
+    /// bound, part of the way through the start).
+    pub fn starts_from_what_changed(&self, state: &State) -> bool {
+        let r = self.relaxed;
+        self.start.is_some()
+            && r.min_cost > 0
+            && matches!(self.queue, Queue::Buckets { .. })
+            && self.goal_facts.iter().all(|alt| !alt.is_empty() && !alt.iter().all(|&l| r.holds(state, l)))
+    }
+
     /// Whether fact `f` was reached by the last [`explore`](Self::explore) (after an early stop,
-    /// facts reached at costs above the best goal alternative's count as reached too).
+    /// facts reached at costs above the best goal alternative's count as reached too). With a
+    /// goal, only the literals that it or some precondition names are followed; every other
+    /// counts as unreached unless it holds in the state.
     pub fn reached(&self, f: FactId) -> bool {
         self.fact_cost[f as usize] != INFINITE
     }
@@ -459,18 +602,48 @@ impl<'t> RelaxedExploration<'t> {
     }
 }
 
+impl Start {
+    /// Moves the start to `state`: from scratch the first time, else by the facts that changed.
+    fn update(&mut self, r: &RelaxedTask, state: &State) {
+        let words = state.words();
+        if self.words.len() != words.len() {
+            self.unsatisfied = (0..r.op.len() as u32)
+                .map(|u| r.pre_of(u).iter().filter(|&&l| !r.holds(state, l)).count() as u32)
+                .collect();
+            self.words = words.to_vec();
+            return;
+        }
+        let n = r.num_facts as FactId;
+        for (i, (old, &new)) in self.words.iter_mut().zip(words).enumerate() {
+            let mut changed = *old ^ new;
+            while changed != 0 {
+                let f = (i * 64) as FactId + changed.trailing_zeros();
+                changed &= changed - 1;
+                // A state sets no bit past its facts; one that did is not this task's.
+                if f >= n {
+                    break;
+                }
+                let (now_true, now_false) = if state.has(f) { (f, n + f) } else { (n + f, f) };
+                r.watchers(now_true).iter().for_each(|&u| self.unsatisfied[u as usize] -= 1);
+                r.watchers(now_false).iter().for_each(|&u| self.unsatisfied[u as usize] += 1);
+            }
+            *old = new;
+        }
+    }
+}
+
 /// Unary operator `u` fires at `cost`: each of its adds that this reaches more cheaply than
 /// before gets that cost and `u` as its best supporter.
 #[inline]
 fn relax(
-    r: &RelaxedTask,
+    effects: &[FactId],
     u: u32,
     cost: Cost,
     fact_cost: &mut [Cost],
     reached_by: &mut [u32],
     queue: &mut Queue,
 ) {
-    for &f in r.effects_of(u) {
+    for &f in effects {
         if cost < fact_cost[f as usize] {
             fact_cost[f as usize] = cost;
             reached_by[f as usize] = u;

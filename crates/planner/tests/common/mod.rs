@@ -74,3 +74,17 @@ pub fn breadth_first(g: &Grounded, bound: usize) -> Vec<courtesy_planner::State>
     }
     order
 }
+
+/// Asserts that both heuristics of `pair` give `state` the same value and recommend the same
+/// operators; `what` and `at` name the heuristic and the state in a failure.
+#[allow(dead_code)] // Each test file compiles this module apart; not every one compares heuristics.
+pub fn assert_same_heuristic<H: courtesy_planner::heuristic::Heuristic>(
+    pair: &mut [H; 2],
+    state: &courtesy_planner::State,
+    what: &str,
+    at: usize,
+) {
+    let [a, b] = pair;
+    assert_eq!(a.evaluate(state), b.evaluate(state), "{what} {at}");
+    assert_eq!(a.preferred(), b.preferred(), "preferred operators of {what} {at}");
+}
