@@ -1,12 +1,13 @@
 //! What the oracle's task searches cost over the first steps of myopic three-robot restaurant
-//! sequences: every task of every robot from every focused-sampling candidate's end, as the
-//! oracle plans them, with the searches' expansions and heuristic evaluations, and a digest of
-//! their outcomes, so that a faster planner can be checked to find the same plans.
+//! sequences: every task of every robot from every focused-sampling candidate's end, searched
+//! with the oracle's task portfolio (not the larger budget `plan_task` retries a search at its
+//! limits with, and without the oracle's cache), with the searches' expansions and heuristic
+//! evaluations, and a digest of their outcomes, so that a faster planner can be checked to find
+//! the same plans.
 //!
 //! `cargo run --release -p courtesy-core --example oracle_probe -- 40000 1 6` (first seed,
 //! sequences, steps in all)
 
-#[path = "common/mod.rs"]
 mod common;
 
 use courtesy_core::planning::{plan_with_effort, task_search_portfolio};
