@@ -15,8 +15,17 @@ output [B] is V_ap in seconds. The dense form exports to ONNX without scatter op
 duplicate-index semantics differ between runtimes.
 
 Split by world seed (no test world is seen in training): seed % 10 == 0 test, == 1 validation,
-the rest training. L1 loss, Adam, early stopping on validation MAE, seeded; one thread (faster
-than two on a 2-core machine).
+the rest training. L1 loss, Adam, early stopping on the validation loss, seeded; one thread
+(faster than two on a 2-core machine).
+
+Candidate groups (`courtesy datagen --candidate-groups`): the ends of one step's candidates share
+a group. With `--pair-weight w` > 0 a batch holds whole groups and the loss adds w times the
+mean over pairs (i, j) of one group of |(f_i - f_j) - (y_i - y_j)|: the planner adds the
+estimates to plan costs and takes the least, so what it needs right is the difference between
+two candidates' values, its sign and its size. Reported beside the test MAE: the pairwise
+ranking accuracy (pairs of a group whose labels differ by at least 1 s, the share whose
+estimates are ordered the same way) and the pair MAE, and, with `--baseline DIR`, the same
+figures of the models in DIR on the same test states (run with onnxruntime).
 """
 
 import argparse
@@ -49,7 +58,9 @@ def load(path):
     t = load_file(str(path))
     no, eo = t["node_offsets"], t["edge_offsets"]
     graphs = [(t["features"][no[g]:no[g + 1]], t["edges"][eo[g]:eo[g + 1]]) for g in range(len(t["labels"]))]
-    return graphs, t["labels"].astype(np.float32), t["world_seeds"], meta
+    # Files written before candidate groups: every state a group of its own.
+    groups = t["groups"] if "groups" in t else np.arange(len(t["labels"]), dtype=np.int64)
+    return graphs, t["labels"].astype(np.float32), t["world_seeds"], groups, meta
 
 
 def batch(graphs):
@@ -94,10 +105,17 @@ class MaskedBatchNorm(torch.nn.Module):
 
 
 class Gin(torch.nn.Module):
-    def __init__(self, width_in, width_out):
+    """h' = MLP((1 + eps) h + A h), normed; the MLP one linear map, or two with a leaky ReLU
+    between them as in GIN proper (`--mlp-layers 2`)."""
+
+    def __init__(self, width_in, width_out, mlp_layers=1):
         super().__init__()
         self.eps = torch.nn.Parameter(torch.zeros(1))
-        self.mlp = torch.nn.Linear(width_in, width_out)
+        if mlp_layers == 1:
+            self.mlp = torch.nn.Linear(width_in, width_out)
+        else:
+            self.mlp = torch.nn.Sequential(torch.nn.Linear(width_in, width_out), torch.nn.LeakyReLU(0.1),
+                                           torch.nn.Linear(width_out, width_out))
         self.norm = MaskedBatchNorm(width_out)
 
     def forward(self, h, adj, mask):
@@ -108,10 +126,10 @@ class Gin(torch.nn.Module):
 class Estimator(torch.nn.Module):
     """V_ap^r in seconds; `scale` (the training labels' mean) keeps the targets near 1."""
 
-    def __init__(self, width, scale):
+    def __init__(self, width, scale, mlp_layers=1):
         super().__init__()
         widths = [width] + WIDTHS
-        self.layers = torch.nn.ModuleList(Gin(a, b) for a, b in zip(widths, widths[1:]))
+        self.layers = torch.nn.ModuleList(Gin(a, b, mlp_layers) for a, b in zip(widths, widths[1:]))
         self.head = torch.nn.Linear(2 * WIDTHS[-1], 1)
         self.register_buffer("scale", torch.tensor(float(scale)))
 
@@ -134,6 +152,71 @@ def evaluate(model, graphs, labels, size=256):
     return float(np.abs(pred - labels).mean()) if len(labels) else float("nan"), pred
 
 
+def pairs(groups):
+    """Index pairs (i, j), i < j, of states in the same group."""
+    by = {}
+    for i, g in enumerate(groups):
+        by.setdefault(int(g), []).append(i)
+    out = [(a, b) for idx in by.values() for k, a in enumerate(idx) for b in idx[k + 1:]]
+    return np.array(out, dtype=np.int64).reshape(-1, 2)
+
+
+def pair_figures(pred, labels, groups, min_gap=1.0):
+    """Pair MAE over all pairs of a group, and the ranking accuracy over those whose labels
+    differ by at least `min_gap` seconds (a tie in the estimates counts half); NaN if none."""
+    p = pairs(groups)
+    if len(p) == 0:
+        return float("nan"), float("nan"), 0
+    dy = labels[p[:, 0]] - labels[p[:, 1]]
+    df = pred[p[:, 0]] - pred[p[:, 1]]
+    pair_mae = float(np.abs(df - dy).mean())
+    far = np.abs(dy) >= min_gap
+    if not far.any():
+        return pair_mae, float("nan"), 0
+    agree = np.sign(df[far]) == np.sign(dy[far])
+    tie = df[far] == 0
+    return pair_mae, float((agree.sum() + 0.5 * tie.sum()) / far.sum()), int(far.sum())
+
+
+def group_batches(groups, size, rng):
+    """Batches of whole groups in random order, each of about `size` states."""
+    by = {}
+    for i, g in enumerate(groups):
+        by.setdefault(int(g), []).append(i)
+    keys = list(by)
+    out, cur = [], []
+    for k in rng.permutation(len(keys)):
+        cur += by[keys[k]]
+        if len(cur) >= size:
+            out.append(np.array(cur))
+            cur = []
+    if len(cur) >= 2:
+        out.append(np.array(cur))
+    return out
+
+
+def pair_loss(pred, labels, groups):
+    """Mean |(f_i - f_j) - (y_i - y_j)| over the pairs of a group in the batch (0 if none)."""
+    p = pairs(groups)
+    if len(p) == 0:
+        return pred.sum() * 0.0
+    a, b = torch.from_numpy(p[:, 0]), torch.from_numpy(p[:, 1])
+    return ((pred[a] - pred[b]) - (labels[a] - labels[b])).abs().mean()
+
+
+def onnx_predict(path, graphs, size=64):
+    """What the model file at `path` gives for `graphs` (onnxruntime, one thread)."""
+    import onnxruntime
+    opts = onnxruntime.SessionOptions()
+    opts.intra_op_num_threads = opts.inter_op_num_threads = 1
+    session = onnxruntime.InferenceSession(str(path), opts)
+    out = []
+    for i in range(0, len(graphs), size):
+        x, adj, mask = batch(graphs[i:i + size])
+        out.append(session.run(None, {"x": x.numpy(), "adj": adj.numpy(), "mask": mask.numpy()})[0])
+    return np.concatenate(out) if out else np.zeros(0, np.float32)
+
+
 def load_all(folder, world, robot):
     """Every datagen file of `robot` in `folder`, concatenated; the files' names and metadata."""
     folder = pathlib.Path(folder)
@@ -141,52 +224,69 @@ def load_all(folder, world, robot):
                    if p.exists())
     if not paths:
         sys.exit(f"{folder}: no {world}-{robot}.safetensors: run `courtesy datagen --world {world} --robot {robot}`")
-    graphs, labels, seeds, metas = [], [], [], []
-    for path in paths:
-        g, l, s, meta = load(path)
+    graphs, labels, seeds, groups, metas = [], [], [], [], []
+    for n, path in enumerate(paths):
+        g, l, s, gr, meta = load(path)
         if meta.get("world") != world or meta.get("robot") != robot:
             sys.exit(f"{path}: holds {meta.get('world')}/{meta.get('robot')} states, not {world}/{robot}")
         graphs += g
         labels.append(l)
         seeds.append(s)
+        # Group numbers are a file's own: keep the files' groups apart.
+        groups.append(gr.astype(np.int64) + (n << 40))
         metas.append(meta)
-    return graphs, np.concatenate(labels), np.concatenate(seeds), paths, metas
+    return graphs, np.concatenate(labels), np.concatenate(seeds), np.concatenate(groups), paths, metas
 
 
 def train_robot(world, robot, args):
-    graphs, labels, seeds, paths, metas = load_all(args.data, world, robot)
+    graphs, labels, seeds, groups, paths, metas = load_all(args.data, world, robot)
     path = paths[0]
     if args.limit:
-        graphs, labels, seeds = graphs[: args.limit], labels[: args.limit], seeds[: args.limit]
+        graphs, labels, seeds, groups = graphs[: args.limit], labels[: args.limit], seeds[: args.limit], groups[: args.limit]
     split = seeds % 10
-    pick = lambda idx: ([graphs[i] for i in idx], labels[idx])
+    pick = lambda idx: ([graphs[i] for i in idx], labels[idx], groups[idx])
     train_idx, val_idx, test_idx = (np.flatnonzero(split >= 2), np.flatnonzero(split == 1), np.flatnonzero(split == 0))
     if len(train_idx) == 0 or len(val_idx) == 0:
         sys.exit(f"{path}: too few worlds to split (need seeds ending in 1 and in 2-9)")
-    (tg, tl), (vg, vl), (sg, sl) = pick(train_idx), pick(val_idx), pick(test_idx)
+    (tg, tl, tgr), (vg, vl, vgr), (sg, sl, sgr) = pick(train_idx), pick(val_idx), pick(test_idx)
+    # Without candidate groups there is no pair to fit: train exactly as on single states.
+    w = args.pair_weight if len(pairs(tgr)) else 0.0
+
+    def validation_loss(model):
+        mae, pred = evaluate(model, vg, vl)
+        if w == 0:
+            return mae, mae
+        pair_mae, _, _ = pair_figures(pred, vl, vgr)
+        return mae + w * (0.0 if np.isnan(pair_mae) else pair_mae), mae
     torch.manual_seed(args.seed)
     rng = np.random.default_rng(args.seed)
-    model = Estimator(graphs[0][0].shape[1], max(float(tl.mean()), 1e-3))
+    model = Estimator(graphs[0][0].shape[1], max(float(tl.mean()), 1e-3), args.mlp_layers)
     opt = torch.optim.Adam(model.parameters(), lr=args.lr)
     best, best_state, stale, epochs = float("inf"), None, 0, 0
     clock = time.time()
     for epoch in range(args.epochs):
         model.train()
-        order = rng.permutation(len(tg))
-        for i in range(0, len(order), args.batch):
-            idx = order[i:i + args.batch]
+        if w > 0:
+            batches = group_batches(tgr, args.batch, rng)
+        else:
+            order = rng.permutation(len(tg))
+            batches = [order[i:i + args.batch] for i in range(0, len(order), args.batch)]
+        for idx in batches:
             if len(idx) < 2:
                 continue
             x, adj, mask = batch([tg[j] for j in idx])
-            loss = torch.nn.functional.l1_loss(model(x, adj, mask), torch.from_numpy(tl[idx]))
+            pred, target = model(x, adj, mask), torch.from_numpy(tl[idx])
+            loss = torch.nn.functional.l1_loss(pred, target)
+            if w > 0:
+                loss = loss + w * pair_loss(pred, target, tgr[idx])
             opt.zero_grad()
             loss.backward()
             opt.step()
-        val_mae, _ = evaluate(model, vg, vl)
+        val_loss, val_mae = validation_loss(model)
         epochs = epoch + 1
-        print(f"{world}/{robot}: epoch {epochs}: validation MAE {val_mae:.2f} s", flush=True)
-        if val_mae < best - 1e-4:
-            best, best_state, stale = val_mae, {k: v.clone() for k, v in model.state_dict().items()}, 0
+        print(f"{world}/{robot}: epoch {epochs}: validation loss {val_loss:.2f} s (MAE {val_mae:.2f} s)", flush=True)
+        if val_loss < best - 1e-4:
+            best, best_state, stale = val_loss, {k: v.clone() for k, v in model.state_dict().items()}, 0
         else:
             stale += 1
             if stale >= args.patience:
@@ -195,6 +295,18 @@ def train_robot(world, robot, args):
     model.load_state_dict(best_state)
     model.eval()
     test_mae, test_pred = evaluate(model, sg, sl)
+    _, val_pred = evaluate(model, vg, vl)
+    best_val_mae = float(np.abs(val_pred - vl).mean())
+    val_pair_mae, val_rank, _ = pair_figures(val_pred, vl, vgr)
+    test_pair_mae, test_rank, test_pairs = pair_figures(test_pred, sl, sgr)
+    # What a model that tells no candidate from another would score: |y_i - y_j| itself.
+    no_difference, _, _ = pair_figures(np.zeros_like(sl), sl, sgr)
+    baseline = None
+    if args.baseline and len(sg):
+        old = onnx_predict(pathlib.Path(args.baseline) / f"{robot}.onnx", sg)
+        old_pair_mae, old_rank, _ = pair_figures(old, sl, sgr)
+        baseline = {"models": str(args.baseline), "test_mae_s": round(float(np.abs(old - sl).mean()), 3),
+                    "test_pair_mae_s": round(old_pair_mae, 3), "test_ranking_accuracy": round(old_rank, 4)}
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     x, adj, mask = batch(sg[:3] if len(sg) else vg[:3])
@@ -220,19 +332,34 @@ def train_robot(world, robot, args):
         "mask": fmask.flatten().tolist(), "value": expected.tolist()}))
     info = {
         "world": world, "robot": robot, "schema_version": SCHEMA["version"], "features": len(SCHEMA["features"]),
-        "architecture": f"GIN {WIDTHS}, masked batch norm, leaky ReLU 0.1, mean+sum pooling, linear head",
+        "architecture": f"GIN {WIDTHS}, {args.mlp_layers}-layer MLP per layer, masked batch norm, leaky ReLU 0.1, "
+                        "mean+sum pooling, linear head",
         "data": {"files": [p.name for p in paths], "states": len(graphs),
                  "datagen_seeds": [int(m["seed"]) for m in metas],
                  "worlds": int(len(np.unique(seeds))), "train": len(tg), "validation": len(vg), "test": len(sg),
                  "label_mean_s": float(labels.mean())},
-        "training": {"seed": args.seed, "epochs": epochs, "batch": args.batch, "lr": args.lr, "loss": "L1",
+        "training": {"seed": args.seed, "epochs": epochs, "batch": args.batch, "lr": args.lr,
+                     "loss": "L1" if w == 0 else f"L1 + {w} x pair L1 within candidate groups",
                      "optimiser": "Adam", "seconds": round(seconds, 1), "torch": torch.__version__},
-        "validation_mae_s": round(best, 3), "test_mae_s": round(test_mae, 3),
+        "validation_mae_s": round(best_val_mae, 3),
+        "validation_pair_mae_s": None if np.isnan(val_pair_mae) else round(val_pair_mae, 3),
+        "validation_ranking_accuracy": None if np.isnan(val_rank) else round(val_rank, 4),
+        "test_mae_s": round(test_mae, 3),
+        "test_pair_mae_s": None if np.isnan(test_pair_mae) else round(test_pair_mae, 3),
+        "test_ranking_accuracy": None if np.isnan(test_rank) else round(test_rank, 4),
+        "test_ranked_pairs": test_pairs,
+        "test_pair_mae_of_predicting_no_difference_s": None if np.isnan(no_difference) else round(no_difference, 3),
+        "baseline_on_this_test_set": baseline,
         "test_mae_of_predicting_the_training_mean_s": round(float(np.abs(sl - tl.mean()).mean()), 3) if len(sl) else None,
     }
     (out / f"{robot}.json").write_text(json.dumps(info, indent=2) + "\n")
-    print(f"{world}/{robot}: test MAE {test_mae:.2f} s (label mean {labels.mean():.1f} s), "
+    print(f"{world}/{robot}: test MAE {test_mae:.2f} s (label mean {labels.mean():.1f} s), pair MAE "
+          f"{test_pair_mae:.2f} s (no difference: {no_difference:.2f} s), ranking accuracy {test_rank:.3f} over {test_pairs} pairs; "
           f"{epochs} epochs in {seconds:.0f} s -> {out / (robot + '.onnx')}", flush=True)
+    if baseline:
+        print(f"{world}/{robot}: baseline {baseline['models']} on the same test states: MAE "
+              f"{baseline['test_mae_s']:.2f} s, pair MAE {baseline['test_pair_mae_s']:.2f} s, ranking accuracy "
+              f"{baseline['test_ranking_accuracy']:.3f}", flush=True)
     return info
 
 
@@ -248,6 +375,11 @@ def main():
     p.add_argument("--lr", type=float, default=1e-3)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--limit", type=int, default=0, help="use only the first N states (smoke runs)")
+    p.add_argument("--pair-weight", type=float, default=10.0,
+                   help="weight of the loss on label differences within candidate groups (0: L1 alone; no effect on states without groups)")
+    p.add_argument("--mlp-layers", type=int, default=1, choices=[1, 2],
+                   help="linear maps in each GIN layer's MLP (2: with a leaky ReLU between, as in GIN proper)")
+    p.add_argument("--baseline", default="", help="folder of models to score on the same test states")
     args = p.parse_args()
     torch.set_num_threads(1)
     robots = [r for r in args.robots.split(",") if r] or ROBOTS[args.world]

@@ -21,9 +21,14 @@ pub struct DatagenArgs {
     /// The robot whose anticipatory cost labels the states, e.g. `cook`.
     #[arg(long)]
     pub robot: String,
-    /// How many states.
+    /// How many states (with `--candidate-groups`: how many groups).
     #[arg(long)]
     pub states: usize,
+    /// Each sample becomes a candidate group: a task drawn at its state and the end of every
+    /// candidate focused sampling finds for it, all labelled, for the trainer's loss on label
+    /// differences within a step (`courtesy_core::run::dataset::candidate_group`).
+    #[arg(long)]
+    pub candidate_groups: bool,
     /// The run's seed: state i comes from the world of seed `seed + i / states-per-world`.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
@@ -59,8 +64,11 @@ pub fn run(args: &DatagenArgs) -> Result<(String, i32), Failure> {
     crate::load::check_output("--out", &args.out)?;
     let info = DatasetInfo { kind, robot: args.robot.clone(), seed: args.seed };
     let parts = PathBuf::from(format!("{}.parts", args.out.display()));
-    let stamp =
+    let mut stamp =
         format!("{} {} {} {} {}", kind.name(), args.robot, args.seed, args.states_per_world, args.chunk);
+    if args.candidate_groups {
+        stamp.push_str(" candidate-groups");
+    }
     fs::create_dir_all(&parts).map_err(|e| input(format!("{}: {e}", parts.display())))?;
     let stamp_file = parts.join("settings");
     match fs::read_to_string(&stamp_file) {
@@ -80,22 +88,31 @@ pub fn run(args: &DatagenArgs) -> Result<(String, i32), Failure> {
     let chunks = args.states.div_ceil(args.chunk);
     let clock = Instant::now();
     let mut made = 0usize;
+    let unit = if args.candidate_groups { "groups" } else { "states" };
     for c in 0..chunks {
         let path = part_path(&parts, c);
         let range = c * args.chunk..((c + 1) * args.chunk).min(args.states);
         if path.exists() {
             continue;
         }
-        let samples: Vec<Sample> = pool
+        let groups: Vec<Vec<Sample>> = pool
             .install(|| {
                 range
                     .clone()
                     .into_par_iter()
-                    .map(|i| dataset::sample(kind, &args.robot, args.seed, i, args.states_per_world))
+                    .map(|i| {
+                        let (seed, per_world) = (args.seed, args.states_per_world);
+                        if args.candidate_groups {
+                            dataset::candidate_group(kind, &args.robot, seed, i, per_world)
+                        } else {
+                            dataset::sample(kind, &args.robot, seed, i, per_world).map(|s| vec![s])
+                        }
+                    })
                     .collect::<Result<_, _>>()
             })
             .map_err(input)?;
-        made += samples.len();
+        made += groups.len();
+        let samples: Vec<Sample> = groups.into_iter().flatten().collect();
         let tmp = path.with_extension("tmp");
         fs::write(&tmp, dataset::encode(&info, &samples))
             .map_err(|e| input(format!("{}: {e}", tmp.display())))?;
@@ -103,7 +120,7 @@ pub fn run(args: &DatagenArgs) -> Result<(String, i32), Failure> {
         let rate = made as f64 / clock.elapsed().as_secs_f64().max(1e-9);
         let left = args.states - range.end;
         eprint!(
-            "\rdatagen: {}/{} states ({:.0}%), {rate:.1} states/s, about {:.0} s left   ",
+            "\rdatagen: {}/{} {unit} ({:.0}%), {rate:.1} {unit}/s, about {:.0} s left   ",
             range.end,
             args.states,
             100.0 * range.end as f64 / args.states as f64,
@@ -111,7 +128,7 @@ pub fn run(args: &DatagenArgs) -> Result<(String, i32), Failure> {
         );
     }
     eprintln!();
-    let mut all = Vec::with_capacity(args.states);
+    let mut all = Vec::new();
     for c in 0..chunks {
         let path = part_path(&parts, c);
         let bytes = fs::read(&path).map_err(|e| input(format!("{}: {e}", path.display())))?;
@@ -124,9 +141,12 @@ pub fn run(args: &DatagenArgs) -> Result<(String, i32), Failure> {
     let labels: Vec<f32> = all.iter().map(|s| s.label).collect();
     let mean = labels.iter().sum::<f32>() / labels.len() as f32;
     let worlds = all.iter().map(|s| s.world_seed).collect::<std::collections::BTreeSet<_>>().len();
+    let groups = all.iter().map(|s| s.group).collect::<std::collections::BTreeSet<_>>().len();
+    let in_groups =
+        if args.candidate_groups { format!(" in {groups} candidate groups") } else { String::new() };
     Ok((
         format!(
-            "wrote {}: {} states of {} worlds, robot {}, V_ap mean {mean:.1} s (min {:.1}, max {:.1}); {made} labelled now in {:.1} s\n",
+            "wrote {}: {} states{in_groups} of {} worlds, robot {}, V_ap mean {mean:.1} s (min {:.1}, max {:.1}); {made} {unit} made by this run in {:.1} s\n",
             args.out.display(),
             all.len(),
             worlds,

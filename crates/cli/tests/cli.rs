@@ -480,6 +480,23 @@ fn datagen_writes_labelled_graphs_resumes_and_refuses_bad_settings() {
         run(&["datagen", "--world", "restaurant", "--robot", "chef", "--states", "1", "--out", o]);
     assert_eq!(code, 1);
     assert!(stderr.contains("unknown robot `chef`"), "{stderr}");
+    // Candidate groups: the ends of one step's candidates share their group, and a run of
+    // single states does not resume one of groups.
+    std::fs::remove_dir_all(&parts).ok();
+    let grouped = dir.join("grouped.safetensors");
+    let g = grouped.to_str().unwrap();
+    let (code, stdout, stderr) = run(&[&args[..11], &["--candidate-groups", "--out", g]].concat());
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("in 5 candidate groups of 3 worlds"), "{stdout}");
+    let (_, samples) = courtesy_core::run::dataset::decode(&std::fs::read(&grouped).unwrap()).unwrap();
+    assert!(samples.len() > 5, "some step had candidates besides its base plan: {}", samples.len());
+    assert!(samples.windows(2).all(|w| w[0].group <= w[1].group));
+    assert_eq!(samples.iter().map(|s| s.group).collect::<std::collections::BTreeSet<_>>().len(), 5);
+    std::fs::create_dir_all(&parts).unwrap();
+    std::fs::write(parts.join("settings"), "restaurant cook 3 2 2 candidate-groups").unwrap();
+    let (code, _, stderr) = run(&args);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("holds chunks of another run"), "{stderr}");
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -24,6 +24,16 @@
 //! | `edge_offsets` | I64 | [G + 1] | graph g's edges are rows `edge_offsets[g]..edge_offsets[g+1]` |
 //! | `labels` | F32 | `[G]` | `V_ap^r(s)` in seconds |
 //! | `world_seeds` | I64 | `[G]` | the world each state is from (split by this) |
+//! | `groups` | I64 | `[G]` | the sample index a state comes from: the candidates of one step share it |
+//!
+//! **Candidate groups** ([`candidate_group`], `courtesy datagen --groups`). What the planner asks
+//! of an estimator is to tell apart the candidates of one step, whose ends differ by where one
+//! or two objects were left; a state drawn alone teaches the value of states, not those
+//! differences. A group is a sample's state, a task of a robot present drawn there, and the
+//! terminal states of every candidate focused sampling finds for it, each with the world's doings
+//! between tasks applied (what the estimator is asked), labelled by the oracle. The trainer adds
+//! a loss on the label differences within a group (`models/train/train.py --pair-weight`). A
+//! file without `groups` (written before them) reads as groups of one.
 //!
 //! The header's `__metadata__` holds `format` (`courtesy-scene-graphs/1`), `schema_version`,
 //! `features` (comma-separated names), `world`, `robot`, `seed`.
@@ -32,12 +42,14 @@ use crate::anticipatory_cost::scene_graph::{scene_graph, FeatureSchema};
 use crate::anticipatory_cost::{Estimator, EstimatorKind, OracleEstimator};
 use crate::cost::seconds;
 use crate::error::CoreError;
-use crate::focused_sampling::SamplingOptions;
+use crate::focused_sampling::{focused_sampling, SamplingOptions};
+use crate::planning::plan_task;
 use crate::policy::PolicyKind;
 use crate::run::session::Session;
 use crate::world::edit::{self, Edit};
 use crate::world::gen::rng;
 use crate::world::{World, WorldKind};
+use courtesy_planner::State;
 use rand::Rng;
 use safetensors::tensor::TensorView;
 use safetensors::{Dtype, SafeTensors};
@@ -73,6 +85,8 @@ pub struct Sample {
     pub edges: Vec<(usize, usize)>,
     /// `V_ap^r(s)` in seconds.
     pub label: f32,
+    /// The sample index it comes from; the candidate ends of one step share it.
+    pub group: u64,
 }
 
 /// What a data set is of.
@@ -86,20 +100,28 @@ pub struct DatasetInfo {
     pub seed: u64,
 }
 
-/// The labelled state `index` of the run (`kind`, `robot`, `seed`), from the world of seed
-/// `seed + index / per_world`.
-pub fn sample(
+/// A sample's world, its robots present, and the state reached there.
+struct Reached {
+    world_seed: u64,
+    world: World,
+    present: Vec<String>,
+    state: State,
+}
+
+/// The state of sample `index` of the run (`kind`, `robot`, `seed`), from the world of seed
+/// `seed + index / per_world`, and the random stream that drew it (for what comes next).
+fn reach(
     kind: WorldKind,
     robot: &str,
     seed: u64,
     index: usize,
     per_world: usize,
-) -> Result<Sample, CoreError> {
+) -> Result<(Reached, impl Rng), CoreError> {
     let world_seed = seed.wrapping_add((index / per_world.max(1)) as u64);
     let base = World::generate(kind, world_seed);
     base.robot(robot)?;
-    let r = &mut rng(seed ^ 0x5eed_da7a, index as u64);
-    let world = scramble(&base, r);
+    let mut r = rng(seed ^ 0x5eed_da7a, index as u64);
+    let world = scramble(&base, &mut r);
     let mut present: Vec<String> =
         world.robot_ids().into_iter().filter(|id| id == robot || r.random_bool(0.5)).collect();
     if present.is_empty() {
@@ -114,16 +136,80 @@ pub fn sample(
         session.step_track(0, &task)?;
     }
     let state = session.state(0).clone();
-    let label = OracleEstimator::new(&world)?
-        .anticipatory_costs(std::slice::from_ref(&state), &[robot.to_string()])?[0][0];
-    let graph = scene_graph(&world, &state, FeatureSchema::shipped())?;
-    // The file holds seconds.
-    Ok(Sample {
-        world_seed,
-        features: graph.feature_matrix(),
-        edges: graph.edge_list(),
-        label: seconds(label) as f32,
-    })
+    Ok((Reached { world_seed, world, present, state }, r))
+}
+
+/// `states`, labelled by the oracle's `V_ap` of `robot`, as samples of `group`.
+fn labelled(
+    world: &World,
+    world_seed: u64,
+    robot: &str,
+    states: &[State],
+    group: u64,
+) -> Result<Vec<Sample>, CoreError> {
+    let labels = OracleEstimator::new(world)?.anticipatory_costs(states, &[robot.to_string()])?;
+    states
+        .iter()
+        .zip(labels)
+        .map(|(state, label)| {
+            let graph = scene_graph(world, state, FeatureSchema::shipped())?;
+            // The file holds seconds.
+            Ok(Sample {
+                world_seed,
+                features: graph.feature_matrix(),
+                edges: graph.edge_list(),
+                label: seconds(label[0]) as f32,
+                group,
+            })
+        })
+        .collect()
+}
+
+/// The labelled state `index` of the run (`kind`, `robot`, `seed`), from the world of seed
+/// `seed + index / per_world`.
+pub fn sample(
+    kind: WorldKind,
+    robot: &str,
+    seed: u64,
+    index: usize,
+    per_world: usize,
+) -> Result<Sample, CoreError> {
+    let (at, _) = reach(kind, robot, seed, index, per_world)?;
+    let mut one = labelled(&at.world, at.world_seed, robot, std::slice::from_ref(&at.state), index as u64)?;
+    Ok(one.remove(0))
+}
+
+/// The candidate group `index` of the run (see the module documentation): from sample
+/// `index`'s state, a task of a robot present drawn from its responsibilities, and every
+/// candidate focused sampling (the default options) finds for it, the base plan first; each
+/// end, after the world's doings between tasks, labelled with `robot`'s `V_ap`. A task that
+/// has no plan, or whose goal already holds, gives the state alone (a group of one).
+pub fn candidate_group(
+    kind: WorldKind,
+    robot: &str,
+    seed: u64,
+    index: usize,
+    per_world: usize,
+) -> Result<Vec<Sample>, CoreError> {
+    let (at, mut r) = reach(kind, robot, seed, index, per_world)?;
+    let world = &at.world;
+    let actor = &at.present[r.random_range(0..at.present.len())];
+    let task = world.responsibilities(actor)?.draw(r.random::<f64>()).clone();
+    let (start, _) = world.start_of(&world.with_acting(&at.state, actor)?, &task)?;
+    let goal = world.goal(&task)?;
+    let grounded = world.grounded()?;
+    let ends = match plan_task(&grounded, &start, &goal) {
+        Ok(base) if !base.ops.is_empty() => {
+            let (candidates, _) =
+                focused_sampling(world, &grounded, &start, &goal, &base, &SamplingOptions::default());
+            candidates
+                .iter()
+                .map(|c| Ok(world.between_tasks(&c.end)?.0))
+                .collect::<Result<Vec<_>, CoreError>>()?
+        }
+        _ => vec![at.state.clone()],
+    };
+    labelled(world, at.world_seed, robot, &ends, index as u64)
 }
 
 /// `world` with a few objects moved to random fixtures and a few dishes made dirty or clean;
@@ -176,7 +262,7 @@ pub fn encode(info: &DatasetInfo, samples: &[Sample]) -> Vec<u8> {
             .collect()
     };
     let g = samples.len();
-    let tensors: [(&str, Dtype, Vec<usize>, Vec<u8>); 6] = [
+    let tensors: [(&str, Dtype, Vec<usize>, Vec<u8>); 7] = [
         (
             "features",
             Dtype::F32,
@@ -193,6 +279,7 @@ pub fn encode(info: &DatasetInfo, samples: &[Sample]) -> Vec<u8> {
         ("edge_offsets", Dtype::I64, vec![g + 1], le_i64(offsets(&|s| s.edges.len()))),
         ("labels", Dtype::F32, vec![g], le_f32(samples.iter().map(|s| s.label))),
         ("world_seeds", Dtype::I64, vec![g], le_i64(samples.iter().map(|s| s.world_seed as i64))),
+        ("groups", Dtype::I64, vec![g], le_i64(samples.iter().map(|s| s.group as i64))),
     ];
     let views = tensors.iter().map(|(name, dtype, shape, bytes)| {
         (*name, TensorView::new(*dtype, shape.clone(), bytes).expect("a shape that fits its bytes"))
@@ -271,7 +358,12 @@ pub fn decode(bytes: &[u8]) -> Result<(DatasetInfo, Vec<Sample>), CoreError> {
     let labels = f32s(tensor("labels", Dtype::F32)?);
     let seeds = i64s(tensor("world_seeds", Dtype::I64)?);
     let g = labels.len();
-    if node_offsets.len() != g + 1 || edge_offsets.len() != g + 1 || seeds.len() != g {
+    // Files written before candidate groups hold none: each state is a group of its own.
+    let groups = match file.tensor("groups") {
+        Ok(_) => i64s(tensor("groups", Dtype::I64)?),
+        Err(_) => (0..g as i64).collect(),
+    };
+    if node_offsets.len() != g + 1 || edge_offsets.len() != g + 1 || seeds.len() != g || groups.len() != g {
         return Err(bad("tensor lengths disagree"));
     }
     let width = schema.width();
@@ -286,6 +378,7 @@ pub fn decode(bytes: &[u8]) -> Result<(DatasetInfo, Vec<Sample>), CoreError> {
             features: feats.to_vec(),
             edges: es.chunks_exact(2).map(|c| (c[0] as usize, c[1] as usize)).collect(),
             label: labels[i],
+            group: groups[i] as u64,
         });
     }
     Ok((DatasetInfo { kind, robot, seed }, samples))
@@ -311,9 +404,31 @@ mod tests {
 
     #[test]
     #[cfg_attr(not(feature = "shipped-models"), ignore = "the policy mix plans with the shipped models")]
+    fn a_candidate_group_is_the_ends_of_one_steps_candidates_labelled_by_the_oracle() {
+        let groups: Vec<Vec<Sample>> =
+            (0..6).map(|i| candidate_group(WorldKind::Restaurant, "cleaner", 11, i, 3).unwrap()).collect();
+        assert_eq!(groups[4], candidate_group(WorldKind::Restaurant, "cleaner", 11, 4, 3).unwrap());
+        for (i, g) in groups.iter().enumerate() {
+            assert!(!g.is_empty());
+            assert!(g.iter().all(|s| s.group == i as u64 && s.world_seed == 11 + i as u64 / 3));
+        }
+        let big =
+            groups.iter().find(|g| g.len() > 1).expect("some step has candidates besides its base plan");
+        assert!(big.windows(2).any(|w| w[0].features != w[1].features), "candidates end in different states");
+        // The labels are the oracle's on each end, as `sample` labels a state.
+        let (at, _) = reach(WorldKind::Restaurant, "cleaner", 11, 0, 3).unwrap();
+        let alone = sample(WorldKind::Restaurant, "cleaner", 11, 0, 3).unwrap();
+        let again =
+            labelled(&at.world, at.world_seed, "cleaner", std::slice::from_ref(&at.state), 0).unwrap();
+        assert_eq!(again, vec![alone]);
+    }
+
+    #[test]
+    #[cfg_attr(not(feature = "shipped-models"), ignore = "the policy mix plans with the shipped models")]
     fn the_file_reads_back_and_foreign_files_are_refused() {
-        let samples: Vec<Sample> =
+        let mut samples: Vec<Sample> =
             (0..3).map(|i| sample(WorldKind::Home, "living", 1, i, 2).unwrap()).collect();
+        samples.extend(candidate_group(WorldKind::Home, "living", 1, 3, 2).unwrap());
         let info = DatasetInfo { kind: WorldKind::Home, robot: "living".into(), seed: 1 };
         let bytes = encode(&info, &samples);
         assert_eq!((u64::from_le_bytes(bytes[..8].try_into().unwrap()) + 8) % 8, 0);
