@@ -152,12 +152,22 @@ def evaluate(model, graphs, labels, size=256):
     return float(np.abs(pred - labels).mean()) if len(labels) else float("nan"), pred
 
 
-def pairs(groups):
-    """Index pairs (i, j), i < j, of states in the same group."""
+def members(groups):
+    """The indices of each group's states, groups in order of first appearance."""
     by = {}
     for i, g in enumerate(groups):
         by.setdefault(int(g), []).append(i)
-    out = [(a, b) for idx in by.values() for k, a in enumerate(idx) for b in idx[k + 1:]]
+    return list(by.values())
+
+
+def rounded(x, digits):
+    """`x` rounded, or None (JSON null) where there was nothing to measure (NaN)."""
+    return None if np.isnan(x) else round(x, digits)
+
+
+def pairs(groups):
+    """Index pairs (i, j), i < j, of states in the same group."""
+    out = [(a, b) for idx in members(groups) for k, a in enumerate(idx) for b in idx[k + 1:]]
     return np.array(out, dtype=np.int64).reshape(-1, 2)
 
 
@@ -180,13 +190,10 @@ def pair_figures(pred, labels, groups, min_gap=1.0):
 
 def group_batches(groups, size, rng):
     """Batches of whole groups in random order, each of about `size` states."""
-    by = {}
-    for i, g in enumerate(groups):
-        by.setdefault(int(g), []).append(i)
-    keys = list(by)
+    by = members(groups)
     out, cur = [], []
-    for k in rng.permutation(len(keys)):
-        cur += by[keys[k]]
+    for k in rng.permutation(len(by)):
+        cur += by[k]
         if len(cur) >= size:
             out.append(np.array(cur))
             cur = []
@@ -306,7 +313,7 @@ def train_robot(world, robot, args):
         old = onnx_predict(pathlib.Path(args.baseline) / f"{robot}.onnx", sg)
         old_pair_mae, old_rank, _ = pair_figures(old, sl, sgr)
         baseline = {"models": str(args.baseline), "test_mae_s": round(float(np.abs(old - sl).mean()), 3),
-                    "test_pair_mae_s": round(old_pair_mae, 3), "test_ranking_accuracy": round(old_rank, 4)}
+                    "test_pair_mae_s": rounded(old_pair_mae, 3), "test_ranking_accuracy": rounded(old_rank, 4)}
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     x, adj, mask = batch(sg[:3] if len(sg) else vg[:3])
@@ -342,13 +349,13 @@ def train_robot(world, robot, args):
                      "loss": "L1" if w == 0 else f"L1 + {w} x pair L1 within candidate groups",
                      "optimiser": "Adam", "seconds": round(seconds, 1), "torch": torch.__version__},
         "validation_mae_s": round(best_val_mae, 3),
-        "validation_pair_mae_s": None if np.isnan(val_pair_mae) else round(val_pair_mae, 3),
-        "validation_ranking_accuracy": None if np.isnan(val_rank) else round(val_rank, 4),
+        "validation_pair_mae_s": rounded(val_pair_mae, 3),
+        "validation_ranking_accuracy": rounded(val_rank, 4),
         "test_mae_s": round(test_mae, 3),
-        "test_pair_mae_s": None if np.isnan(test_pair_mae) else round(test_pair_mae, 3),
-        "test_ranking_accuracy": None if np.isnan(test_rank) else round(test_rank, 4),
+        "test_pair_mae_s": rounded(test_pair_mae, 3),
+        "test_ranking_accuracy": rounded(test_rank, 4),
         "test_ranked_pairs": test_pairs,
-        "test_pair_mae_of_predicting_no_difference_s": None if np.isnan(no_difference) else round(no_difference, 3),
+        "test_pair_mae_of_predicting_no_difference_s": rounded(no_difference, 3),
         "baseline_on_this_test_set": baseline,
         "test_mae_of_predicting_the_training_mean_s": round(float(np.abs(sl - tl.mean()).mean()), 3) if len(sl) else None,
     }

@@ -26,7 +26,7 @@
 //! | `world_seeds` | I64 | `[G]` | the world each state is from (split by this) |
 //! | `groups` | I64 | `[G]` | the sample index a state comes from: the candidates of one step share it |
 //!
-//! **Candidate groups** ([`candidate_group`], `courtesy datagen --groups`). What the planner asks
+//! **Candidate groups** ([`candidate_group`], `courtesy datagen --candidate-groups`). What the planner asks
 //! of an estimator is to tell apart the candidates of one step, whose ends differ by where one
 //! or two objects were left; a state drawn alone teaches the value of states, not those
 //! differences. A group is a sample's state, a task of a robot present drawn there, and the
