@@ -8,6 +8,8 @@ use crate::paper::paper_row;
 use crate::plot::{line_chart, Series};
 use crate::progress::{duration, Progress};
 use crate::results_file::{Header, ResultsFile};
+use courtesy_core::focused_sampling::ImaginedScreen;
+use courtesy_core::run::experiment::ProxyProfile;
 use courtesy_core::run::experiment::{
     run_setting_sequence, summarise, Arm, ExperimentOptions, SequenceRecord, Setting, SettingSummary,
 };
@@ -63,6 +65,19 @@ pub struct BenchArgs {
     /// and on held-out sequences less courteous; docs/results/README.md).
     #[arg(long)]
     pub screen: bool,
+    /// Focused sampling at the paper's breadth, screened on imagined states: up to `--pool`
+    /// proposals, each applied to the base plan's end by direct edits and scored in one
+    /// estimator batch; the best `--plan-best` whose future beats the base plan's are planned
+    /// (replaces `--max-proxies`, `--placements-per-object`, `--screen`). With the oracle the
+    /// learned models screen, and the oracle judges what was planned.
+    #[arg(long)]
+    pub imagine: bool,
+    /// With `--imagine`: most proposals imagined per step.
+    #[arg(long, default_value_t = ImaginedScreen::default().pool, requires = "imagine")]
+    pub pool: usize,
+    /// With `--imagine`: most proposals planned per step.
+    #[arg(long, default_value_t = ImaginedScreen::default().plan_best, requires = "imagine")]
+    pub plan_best: usize,
     /// Annealing iterations of the proactive helper per interlude.
     #[arg(long, default_value_t = ProactiveOptions::default().iterations)]
     pub anneal_iterations: usize,
@@ -112,6 +127,9 @@ struct Report {
     world: String,
     seed: u64,
     estimator: EstimatorKind,
+    /// How focused sampling proposed candidates, for people (`focused`, or imagined sampling's
+    /// breadth and, for the oracle, who screened).
+    sampling: String,
     configs: Vec<Row>,
     wall_s: f64,
 }
@@ -128,6 +146,12 @@ pub fn run(args: &BenchArgs) -> Result<(String, i32), Failure> {
         return Err(Failure::input(
             "--table2 and --proactive are restaurant experiments: use --world restaurant".into(),
         ));
+    }
+    if args.imagine && (args.pool == 0 || args.plan_best == 0) {
+        return Err(Failure::input("--pool and --plan-best must be at least 1".into()));
+    }
+    if args.imagine && args.screen {
+        return Err(Failure::input("--imagine and --screen are two ways to screen: pick one".into()));
     }
     if args.screen && args.estimator != EstimatorKind::Learned {
         return Err(Failure::input(format!(
@@ -165,6 +189,7 @@ pub fn run(args: &BenchArgs) -> Result<(String, i32), Failure> {
         world: kind.name().to_string(),
         seed: args.seed,
         estimator: args.estimator,
+        sampling: sampling_label(args),
         configs: rows,
         wall_s: clock.elapsed().as_secs_f64(),
     };
@@ -210,6 +235,7 @@ fn options(args: &BenchArgs) -> ExperimentOptions {
             max_proxies: args.max_proxies,
             placements_per_object: args.placements_per_object,
             screen: args.screen,
+            imagine: imagine(args),
             ..SamplingOptions::default()
         },
         proactive: ProactiveOptions { iterations: args.anneal_iterations, ..ProactiveOptions::default() },
@@ -230,7 +256,12 @@ fn header(args: &BenchArgs, setting: &Setting) -> Header {
         placements_per_object: args.placements_per_object,
         anneal_iterations: if setting.is_proactive() { args.anneal_iterations } else { 0 },
         screen: args.screen,
+        imagine: imagine(args),
     }
+}
+
+fn imagine(args: &BenchArgs) -> Option<ImaginedScreen> {
+    args.imagine.then_some(ImaginedScreen { pool: args.pool, plan_best: args.plan_best })
 }
 
 /// The setting's sequences `seed..seed + sequences`: those already in its results file, the
@@ -368,11 +399,36 @@ fn phase_line(arm: &str, p: &PhaseProfile) -> String {
         x.planned,
         x.solved,
         x.accepted,
-        if x.screened_out > 0.0 { format!(", {:.1} screened out", x.screened_out) } else { String::new() },
+        screening(x),
         x.expanded_per_solved,
         x.expanded_per_failed,
         x.evaluated,
     )
+}
+
+/// How the candidates were proposed: the narrow focused sampling, or imagined sampling (the
+/// oracle's screened by the learned models, which alone answer a pool a step in milliseconds).
+fn sampling_label(args: &BenchArgs) -> String {
+    match (args.imagine, args.estimator) {
+        (false, _) => "focused".to_string(),
+        (true, estimator) => format!(
+            "imagined (pool {}, best {} planned{})",
+            args.pool,
+            args.plan_best,
+            if estimator == EstimatorKind::Learned { "" } else { ", screened by the learned models" }
+        ),
+    }
+}
+
+/// What a screen did with the proposals, if one screened them.
+fn screening(x: &ProxyProfile) -> String {
+    if x.imagined > 0.0 {
+        format!(", {:.1} imagined, {:.1} screened in", x.imagined, x.screened_in)
+    } else if x.screened_out > 0.0 {
+        format!(", {:.1} screened out", x.screened_out)
+    } else {
+        String::new()
+    }
 }
 
 /// The table in the paper's layout, with our 95% intervals and help calls, the paper beside.
@@ -381,9 +437,10 @@ fn table(report: &Report, args: &BenchArgs) -> String {
     let n = report.configs.first().map_or(0, |c| c.summary.sequences);
     let _ = writeln!(
         out,
-        "{} world, {} estimator, {n} sequences per row, seeds {}..{}: mean total cost [s] ± 95% CI (mean help calls)",
+        "{} world, {} estimator, {} sampling, {n} sequences per row, seeds {}..{}: mean total cost [s] ± 95% CI (mean help calls)",
         report.world,
         report.estimator,
+        report.sampling,
         report.seed,
         report.seed.saturating_add(n as u64)
     );

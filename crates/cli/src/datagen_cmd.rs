@@ -35,6 +35,11 @@ pub struct DatagenArgs {
     /// States drawn from each world.
     #[arg(long, default_value_t = STATES_PER_WORLD)]
     pub states_per_world: usize,
+    /// At most this many robots present in a sample's world, the labelled one among them (by
+    /// default any number: each other robot is present with probability 1/2). `2` makes data
+    /// without the three-robot restaurant, for models meant to carry over to it (modularity).
+    #[arg(long)]
+    pub most_present: Option<usize>,
     /// States per chunk (the unit of resuming).
     #[arg(long, default_value_t = 200)]
     pub chunk: usize,
@@ -69,6 +74,12 @@ pub fn run(args: &DatagenArgs) -> Result<(String, i32), Failure> {
     if args.candidate_groups {
         stamp.push_str(" candidate-groups");
     }
+    if let Some(most) = args.most_present {
+        if most == 0 {
+            return Err(input("--most-present must be at least 1 (the labelled robot)"));
+        }
+        stamp.push_str(&format!(" most-present {most}"));
+    }
     fs::create_dir_all(&parts).map_err(|e| input(format!("{}: {e}", parts.display())))?;
     let stamp_file = parts.join("settings");
     match fs::read_to_string(&stamp_file) {
@@ -101,11 +112,11 @@ pub fn run(args: &DatagenArgs) -> Result<(String, i32), Failure> {
                     .clone()
                     .into_par_iter()
                     .map(|i| {
-                        let (seed, per_world) = (args.seed, args.states_per_world);
+                        let (seed, per_world, most) = (args.seed, args.states_per_world, args.most_present);
                         if args.candidate_groups {
-                            dataset::candidate_group(kind, &args.robot, seed, i, per_world)
+                            dataset::candidate_group(kind, &args.robot, seed, i, per_world, most)
                         } else {
-                            dataset::sample(kind, &args.robot, seed, i, per_world).map(|s| vec![s])
+                            dataset::sample(kind, &args.robot, seed, i, per_world, most).map(|s| vec![s])
                         }
                     })
                     .collect::<Result<_, _>>()

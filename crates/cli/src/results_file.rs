@@ -3,6 +3,7 @@
 //! resumes where it stopped and a longer run reuses a shorter one's sequences.
 
 use crate::load::Failure;
+use courtesy_core::focused_sampling::ImaginedScreen;
 use courtesy_core::run::experiment::SequenceRecord;
 use courtesy_core::EstimatorKind;
 use serde::{Deserialize, Serialize};
@@ -41,6 +42,10 @@ pub struct Header {
     /// absent from results files written before the option existed, which did not.
     #[serde(default)]
     pub screen: bool,
+    /// Imagined sampling's pool and planned proposals (`--imagine`); absent from results files
+    /// written without it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub imagine: Option<ImaginedScreen>,
 }
 
 fn default_placements() -> usize {

@@ -351,6 +351,44 @@ fn bench_writes_the_documented_json_csv_and_plot_and_resumes() {
 }
 
 #[test]
+fn bench_imagines_a_wide_pool_with_either_estimator_and_says_who_screened() {
+    let out = temp_dir("bench-imagine");
+    let o = out.to_str().unwrap();
+    let args = |estimator: &'static str, best: &'static str| {
+        let fixed = ["bench", "--robots", "cook,cleaner", "--sequences", "1", "--tasks-per-robot", "2"];
+        let rest = ["--estimator", estimator, "--imagine", "--plan-best", best, "--out", o, "--threads", "1"];
+        fixed.into_iter().chain(rest).collect::<Vec<_>>()
+    };
+    let (code, stdout, stderr) = run(&args("learned", "3"));
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    assert!(stdout.contains("learned estimator, imagined (pool 200, best 3 planned) sampling"), "{stdout}");
+    let courteous = stdout.lines().skip_while(|l| !l.contains("courteous step phases")).nth(1).unwrap();
+    assert!(courteous.contains(" imagined, ") && courteous.contains(" screened in"), "{courteous}");
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("restaurant.json")).unwrap()).unwrap();
+    assert_eq!(v["sampling"], "imagined (pool 200, best 3 planned)");
+    let proxies = &v["configs"][0]["policies"]["courteous"]["phases"]["proxies"];
+    assert!(proxies["imagined"].as_f64().unwrap() >= proxies["screened_in"].as_f64().unwrap(), "{proxies}");
+    assert!(proxies["planned"].as_f64().unwrap() <= 3.0, "{proxies}");
+    // Another breadth is another setting: the results already there are not mixed in.
+    let (code, _, stderr) = run(&args("learned", "4"));
+    assert_eq!(code, 1);
+    assert!(stderr.contains("holds results for other settings"), "{stderr}");
+    // The oracle judges what the learned models screened in, and says so.
+    std::fs::remove_dir_all(&out).ok();
+    std::fs::create_dir_all(&out).unwrap();
+    let (code, stdout, stderr) = run(&args("oracle", "2"));
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    assert!(
+        stdout.contains(
+            "oracle estimator, imagined (pool 200, best 2 planned, screened by the learned models)"
+        ),
+        "{stdout}"
+    );
+    std::fs::remove_dir_all(out).ok();
+}
+
+#[test]
 fn bench_refuses_bad_settings_with_clear_errors() {
     let out = temp_dir("bench-bad");
     let o = out.to_str().unwrap();
@@ -375,6 +413,16 @@ fn bench_refuses_bad_settings_with_clear_errors() {
         stderr.contains("--screen") && stderr.contains("use --estimator learned (not oracle)"),
         "{stderr}"
     );
+    let learned = ["bench", "--estimator", "learned", "--sequences", "1", "--out", o];
+    let (code, _, stderr) = run(&[&learned[..], &["--imagine", "--plan-best", "0"]].concat());
+    assert_eq!(code, 1);
+    assert!(stderr.contains("--pool and --plan-best must be at least 1"), "{stderr}");
+    let (code, _, stderr) = run(&[&learned[..], &["--imagine", "--screen"]].concat());
+    assert_eq!(code, 1);
+    assert!(stderr.contains("pick one"), "{stderr}");
+    let (code, _, stderr) = run(&[&learned[..], &["--pool", "10"]].concat());
+    assert_eq!(code, 1);
+    assert!(stderr.contains("--imagine"), "--pool without --imagine: {stderr}");
     // Results of other settings in --out are not mixed in silently.
     let args = ["bench", "--robots", "cook", "--sequences", "1", "--tasks-per-robot", "1", "--out", o];
     assert_eq!(run(&args).0, 0);

@@ -17,14 +17,25 @@
 //! cheaper way to the same place. A proxy's plan costs at least as much as the base plan, so a
 //! proxy whose future (plus the base plan's cost) is already no better than the best total is
 //! not planned from the start.
+//!
+//! At the paper's breadth ([`imagined_sampling`], `SamplingOptions::imagine`), the pool is
+//! widened to the lab sampler's (nearby untouched objects, every fixture, cleaned-and-placed
+//! and refilled-and-placed variants, two objects placed at once: up to 200), each proposal is
+//! applied to the base plan's end by direct edits ([`crate::world::edit::apply_to_state`]), the
+//! estimator scores all the imagined ends in one batch, and only the best few whose future
+//! beats the base plan's are planned.
 
 use crate::error::CoreError;
 use crate::planning::{help_calls, plan_with_effort, proxy_search_portfolio};
-use crate::world::{World, WorldKind};
+use crate::world::edit::Edit;
+use crate::world::{restaurant, World, WorldKind};
 use courtesy_planner::{Conjunction, FactId, Goal, Grounded, Plan, SearchOptions, State};
 use serde::{Deserialize, Serialize};
 use std::collections::HashSet;
 use web_time::{Duration, Instant};
+
+mod imagined;
+pub use imagined::{imagined_sampling, ImaginedScreen, NEARBY_WALK};
 
 /// How broad the sampling is.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -44,11 +55,21 @@ pub struct SamplingOptions {
     /// three-robot sequences it makes a learned courteous step 3x faster but halves
     /// courteous planning's saving over myopic (docs/results/README.md).
     pub screen: bool,
+    /// Whether an estimator cheap enough to ask of every proposal screens a wide pool of them
+    /// on imagined states before any is planned ([`imagined_sampling`]; it then replaces
+    /// `max_proxies`, `placements_per_object` and `screen`). Off by default.
+    pub imagine: Option<ImaginedScreen>,
 }
 
 impl Default for SamplingOptions {
     fn default() -> Self {
-        SamplingOptions { max_proxies: 12, placements_per_object: 4, time_budget: None, screen: false }
+        SamplingOptions {
+            max_proxies: 12,
+            placements_per_object: 4,
+            time_budget: None,
+            screen: false,
+            imagine: None,
+        }
     }
 }
 
@@ -107,6 +128,14 @@ pub struct SamplingReport {
     /// future their composed plan leaves could not beat the best candidate.
     #[serde(default)]
     pub screened_out: u32,
+    /// Imagined sampling only: proposals whose direct edits were legal and imagined an end of
+    /// their own that reaches the goal, all scored in one batch.
+    #[serde(default)]
+    pub imagined: u32,
+    /// Imagined sampling only: of those, the ones whose imagined future beat the base plan's
+    /// (the best of them are planned).
+    #[serde(default)]
+    pub screened_in: u32,
 }
 
 impl SamplingReport {
@@ -141,6 +170,9 @@ impl SamplingReport {
 pub(crate) struct Proxy {
     pub(crate) names: Vec<String>,
     pub(crate) literals: Conjunction,
+    /// The direct edits of the base plan's end that make the literals hold, as a plan for
+    /// them would leave things ([`imagined_sampling`] scores the world they imagine).
+    pub(crate) edits: Vec<Edit>,
 }
 
 /// The candidates for reaching `goal` from `start`: the base plan first, then the solved,
@@ -328,8 +360,8 @@ fn proxies(
         .into_iter()
         .map(|object| object_proposals(world, grounded, object, end, placements_per_object, destinations))
         .collect();
-    let joint = all_where_goals_want(&per_object, destinations);
-    joint.into_iter().chain(interleave(per_object)).collect()
+    let together = all_where_goals_want(&per_object, destinations);
+    together.into_iter().chain(interleave(per_object)).collect()
 }
 
 /// One proposal that leaves every touched object at the nearest fixture a goal names for it:
@@ -343,13 +375,19 @@ fn all_where_goals_want(per_object: &[Vec<Proxy>], destinations: &HashSet<FactId
             list.iter().find(|p| p.literals.pos.first().is_some_and(|id| destinations.contains(id)))
         })
         .collect();
-    (nearest.len() >= 2).then(|| Proxy {
-        names: nearest.iter().flat_map(|p| p.names.iter().cloned()).collect(),
+    (nearest.len() >= 2).then(|| joint(&nearest))
+}
+
+/// The proposals together: every literal, every edit.
+pub(crate) fn joint(parts: &[&Proxy]) -> Proxy {
+    Proxy {
+        names: parts.iter().flat_map(|p| p.names.iter().cloned()).collect(),
         literals: Conjunction {
-            pos: nearest.iter().flat_map(|p| p.literals.pos.iter().copied()).collect(),
-            neg: Vec::new(),
+            pos: parts.iter().flat_map(|p| p.literals.pos.iter().copied()).collect(),
+            neg: parts.iter().flat_map(|p| p.literals.neg.iter().copied()).collect(),
         },
-    })
+        edits: parts.iter().flat_map(|p| p.edits.iter().cloned()).collect(),
+    }
 }
 
 /// The placements some robot's goal asks for, `(at object fixture)`, over every task of every
@@ -381,11 +419,19 @@ pub(crate) fn object_proposals(
     destinations: &HashSet<FactId>,
 ) -> Vec<Proxy> {
     let fact = |text: String| grounded.fact(&text).map(|id| (text, id));
+    let holds = |text: String| grounded.fact(&text).is_some_and(|id| state.has(id));
     let mut mine = Vec::new();
     for predicate in state_flags(world.kind) {
         if let Some((name, id)) = fact(format!("({predicate} {object})")) {
             if state.has(id) {
-                mine.push(literal(format!("(not {name})"), id, false));
+                let mut edits = vec![set(object, predicate, false)];
+                if *predicate == "dirty" {
+                    // Washing empties it too.
+                    let foods =
+                        restaurant::FOOD_NAMES.iter().filter(|f| holds(format!("(contains {object} {f})")));
+                    edits.extend(foods.map(|f| set(object, &format!("contains-{f}"), false)));
+                }
+                mine.push(literal(format!("(not {name})"), id, false, edits));
             }
         }
     }
@@ -395,31 +441,43 @@ pub(crate) fn object_proposals(
         .iter()
         .position(|f| fact(format!("(at {object} {})", f.name)).is_some_and(|(_, id)| state.has(id)));
     if let Some(here) = here {
+        // Taken from a dining table, a dish is left by its diner: dirty and empty.
+        let mut taken = Vec::new();
+        if world.kind == WorldKind::Restaurant && world.layout.fixtures[here].class == "dining-table" {
+            taken.push(set(object, "dirty", true));
+            let foods = restaurant::FOOD_NAMES.iter().filter(|f| holds(format!("(contains {object} {f})")));
+            taken.extend(foods.map(|f| set(object, &format!("contains-{f}"), false)));
+        }
         let mut others: Vec<usize> = (0..world.layout.fixtures.len()).filter(|&j| j != here).collect();
         others.sort_by_key(|&j| (world.travel[here][j], j));
-        let moves: Vec<(String, FactId)> = others
+        let moves: Vec<(String, FactId, usize)> = others
             .into_iter()
-            .filter_map(|j| fact(format!("(at {object} {})", world.layout.fixtures[j].name)))
+            .filter_map(|j| {
+                fact(format!("(at {object} {})", world.layout.fixtures[j].name)).map(|(n, id)| (n, id, j))
+            })
             .collect();
         let (named, rest): (Vec<_>, Vec<_>) =
-            moves.into_iter().partition(|(_, id)| destinations.contains(id));
-        mine.extend(
-            named
-                .into_iter()
-                .chain(rest.into_iter().take(placements))
-                .map(|(name, id)| literal(name, id, true)),
-        );
+            moves.into_iter().partition(|(_, id, _)| destinations.contains(id));
+        mine.extend(named.into_iter().chain(rest.into_iter().take(placements)).map(|(name, id, j)| {
+            let to = world.layout.fixtures[j].name.clone();
+            let put = Edit::MoveObject { object: object.to_string(), to };
+            literal(name, id, true, taken.iter().cloned().chain([put]).collect())
+        }));
     }
     mine
 }
 
-fn literal(name: String, id: FactId, positive: bool) -> Proxy {
+fn literal(name: String, id: FactId, positive: bool, edits: Vec<Edit>) -> Proxy {
     let literals = if positive {
         Conjunction { pos: vec![id], neg: Vec::new() }
     } else {
         Conjunction { pos: Vec::new(), neg: vec![id] }
     };
-    Proxy { names: vec![name], literals }
+    Proxy { names: vec![name], literals, edits }
+}
+
+fn set(object: &str, state: &str, on: bool) -> Edit {
+    Edit::SetState { object: object.to_string(), state: state.to_string(), on }
 }
 
 fn interleave(lists: Vec<Vec<Proxy>>) -> Vec<Proxy> {
@@ -452,7 +510,7 @@ mod tests {
 
     /// The Cook's `make-oats` in the restaurant of seed 0 with the Server present, and its
     /// base plan.
-    fn cook_makes_oats() -> (World, std::sync::Arc<Grounded>, State, Goal, Plan) {
+    pub(super) fn cook_makes_oats() -> (World, std::sync::Arc<Grounded>, State, Goal, Plan) {
         let world = World::generate(WorldKind::Restaurant, 0);
         let g = world.grounded().unwrap();
         let present = ["cook".to_string(), "server".to_string()];
@@ -560,7 +618,11 @@ mod tests {
 
     #[test]
     fn interleaving_takes_one_from_each_list_in_turn() {
-        let p = |n: &str| Proxy { names: vec![n.to_string()], literals: Conjunction::default() };
+        let p = |n: &str| Proxy {
+            names: vec![n.to_string()],
+            literals: Conjunction::default(),
+            edits: Vec::new(),
+        };
         let out = interleave(vec![vec![p("a1"), p("a2"), p("a3")], vec![p("b1")], vec![p("c1"), p("c2")]]);
         let names: Vec<&str> = out.iter().map(|x| x.names[0].as_str()).collect();
         assert_eq!(names, ["a1", "b1", "c1", "a2", "c2", "a3"]);

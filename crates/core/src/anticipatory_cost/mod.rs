@@ -35,6 +35,45 @@ pub trait Estimator {
     fn screens_proposals(&self) -> bool {
         false
     }
+
+    /// The values focused sampling screens proposals by, for an estimator that screens: its
+    /// anticipatory costs, unless another estimator screens for it ([`ScreenedBy`]).
+    fn screening_costs(&mut self, states: &[State], robots: &[String]) -> Result<Vec<Vec<f64>>, CoreError> {
+        self.anticipatory_costs(states, robots)
+    }
+}
+
+/// An estimator whose candidates are proposed by another's screen: `exact` judges the
+/// candidates a step plans, `screen` (cheap enough to ask of every proposal) chooses which
+/// proposals get planned. So the oracle, the exact reference, can weigh the wide pool that only
+/// the learned models can screen; its results are labelled so.
+pub struct ScreenedBy<E, S> {
+    /// Judges the planned candidates.
+    pub exact: E,
+    /// Screens the proposals.
+    pub screen: S,
+}
+
+impl<E: Estimator, S: Estimator> Estimator for ScreenedBy<E, S> {
+    fn name(&self) -> &'static str {
+        self.exact.name()
+    }
+
+    fn anticipatory_costs(
+        &mut self,
+        states: &[State],
+        robots: &[String],
+    ) -> Result<Vec<Vec<f64>>, CoreError> {
+        self.exact.anticipatory_costs(states, robots)
+    }
+
+    fn screens_proposals(&self) -> bool {
+        true
+    }
+
+    fn screening_costs(&mut self, states: &[State], robots: &[String]) -> Result<Vec<Vec<f64>>, CoreError> {
+        self.screen.anticipatory_costs(states, robots)
+    }
 }
 
 /// One estimator shared by several users (e.g. the selfish and courteous policies and the
@@ -71,6 +110,10 @@ impl<E: Estimator> Estimator for Shared<E> {
     fn screens_proposals(&self) -> bool {
         self.0.borrow().screens_proposals()
     }
+
+    fn screening_costs(&mut self, states: &[State], robots: &[String]) -> Result<Vec<Vec<f64>>, CoreError> {
+        self.0.borrow_mut().screening_costs(states, robots)
+    }
 }
 
 impl Estimator for Box<dyn Estimator> {
@@ -88,6 +131,10 @@ impl Estimator for Box<dyn Estimator> {
 
     fn screens_proposals(&self) -> bool {
         self.as_ref().screens_proposals()
+    }
+
+    fn screening_costs(&mut self, states: &[State], robots: &[String]) -> Result<Vec<Vec<f64>>, CoreError> {
+        self.as_mut().screening_costs(states, robots)
     }
 }
 
@@ -147,6 +194,36 @@ impl FromStr for EstimatorKind {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// An estimator that says `value` of everything.
+    struct Constant(f64, &'static str);
+
+    impl Estimator for Constant {
+        fn name(&self) -> &'static str {
+            self.1
+        }
+
+        fn anticipatory_costs(
+            &mut self,
+            states: &[State],
+            robots: &[String],
+        ) -> Result<Vec<Vec<f64>>, CoreError> {
+            Ok(vec![vec![self.0; robots.len()]; states.len()])
+        }
+    }
+
+    #[test]
+    fn a_screened_estimator_judges_with_one_and_screens_with_the_other() {
+        let (states, robots) = (vec![State::empty(4); 2], vec!["cook".to_string()]);
+        let mut plain = Constant(1.0, "exact");
+        assert!(!plain.screens_proposals());
+        assert_eq!(plain.screening_costs(&states, &robots).unwrap(), [[1.0], [1.0]]);
+        let mut both =
+            Shared::new(ScreenedBy { exact: Constant(1.0, "exact"), screen: Constant(2.0, "cheap") });
+        assert!(both.screens_proposals() && both.name() == "exact");
+        assert_eq!(both.anticipatory_costs(&states, &robots).unwrap(), [[1.0], [1.0]]);
+        assert_eq!(both.screening_costs(&states, &robots).unwrap(), [[2.0], [2.0]]);
+    }
 
     #[test]
     fn estimator_kinds_read_and_print_their_names() {

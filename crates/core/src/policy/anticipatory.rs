@@ -10,7 +10,9 @@
 use crate::anticipatory_cost::Estimator;
 use crate::cost::{plan_seconds, seconds};
 use crate::error::CoreError;
-use crate::focused_sampling::{focused_sampling, screened_sampling, Candidate, SamplingOptions};
+use crate::focused_sampling::{
+    focused_sampling, imagined_sampling, screened_sampling, Candidate, SamplingOptions,
+};
 use crate::planning::{plan_task, Failure};
 use crate::policy::{Decision, Policy, PolicyKind, ScoredCandidate, StepContext, StepPhases};
 use courtesy_planner::State;
@@ -84,9 +86,12 @@ fn futures(
     ends: &[&State],
     robots: &[String],
 ) -> Result<Vec<Vec<f64>>, CoreError> {
-    let next =
-        ends.iter().map(|e| Ok(ctx.world.between_tasks(e)?.0)).collect::<Result<Vec<_>, CoreError>>()?;
-    estimator.anticipatory_costs(&next, robots)
+    estimator.anticipatory_costs(&next_starts(ctx, ends)?, robots)
+}
+
+/// Where the next task starts from each of `ends`: after the world's doings between tasks.
+fn next_starts(ctx: &StepContext<'_>, ends: &[&State]) -> Result<Vec<State>, CoreError> {
+    ends.iter().map(|e| Ok(ctx.world.between_tasks(e)?.0)).collect()
 }
 
 /// The candidates with their scores: plan cost plus the summed `V_ap` of `robots`.
@@ -149,18 +154,25 @@ impl Policy for Anticipatory {
             return Ok(Ok(Decision::of_plan(ctx.grounded, ctx.state, base)));
         }
         let planned = lap();
-        let (mut candidates, proxies) = if self.sampling.screen && self.estimator.screens_proposals() {
-            let robots = self.objective.robots(&ctx.task.robot, ctx.tasked);
-            let estimator = self.estimator.as_mut();
-            let mut screen = |ends: &[State]| -> Result<Vec<f64>, CoreError> {
-                let values = futures(ctx, estimator, &ends.iter().collect::<Vec<_>>(), &robots)?;
-                Ok(values.iter().map(|v| v.iter().sum()).collect())
+        let screens = self.estimator.screens_proposals();
+        let (mut candidates, proxies) =
+            if screens && (self.sampling.imagine.is_some() || self.sampling.screen) {
+                let robots = self.objective.robots(&ctx.task.robot, ctx.tasked);
+                let estimator = self.estimator.as_mut();
+                let mut screen = |ends: &[State]| -> Result<Vec<f64>, CoreError> {
+                    let next = next_starts(ctx, &ends.iter().collect::<Vec<_>>())?;
+                    let values = estimator.screening_costs(&next, &robots)?;
+                    Ok(values.iter().map(|v| v.iter().sum()).collect())
+                };
+                let (world, grounded, sampling) = (ctx.world, ctx.grounded, &self.sampling);
+                if sampling.imagine.is_some() {
+                    imagined_sampling(world, grounded, ctx.state, ctx.goal, &base, sampling, &mut screen)?
+                } else {
+                    screened_sampling(world, grounded, ctx.state, ctx.goal, &base, sampling, &mut screen)?
+                }
+            } else {
+                focused_sampling(ctx.world, ctx.grounded, ctx.state, ctx.goal, &base, &self.sampling)
             };
-            let (world, grounded, sampling) = (ctx.world, ctx.grounded, &self.sampling);
-            screened_sampling(world, grounded, ctx.state, ctx.goal, &base, sampling, &mut screen)?
-        } else {
-            focused_sampling(ctx.world, ctx.grounded, ctx.state, ctx.goal, &base, &self.sampling)
-        };
         let sampled = lap();
         let (values, robots) = self.estimate(ctx, &candidates)?;
         let estimated = lap();

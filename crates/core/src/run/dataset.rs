@@ -116,6 +116,7 @@ fn reach(
     seed: u64,
     index: usize,
     per_world: usize,
+    most_present: Option<usize>,
 ) -> Result<(Reached, impl Rng), CoreError> {
     let world_seed = seed.wrapping_add((index / per_world.max(1)) as u64);
     let base = World::generate(kind, world_seed);
@@ -126,6 +127,12 @@ fn reach(
         world.robot_ids().into_iter().filter(|id| id == robot || r.random_bool(0.5)).collect();
     if present.is_empty() {
         present.push(robot.to_string());
+    }
+    // Fewer robots present, for models that must carry over to more (the paper's modularity):
+    // others leave at random until only `most` remain, the labelled robot among them.
+    while most_present.is_some_and(|most| present.len() > most.max(1)) {
+        let others: Vec<usize> = (0..present.len()).filter(|&i| present[i] != robot).collect();
+        present.remove(others[r.random_range(0..others.len())]);
     }
     let (policy, estimator) = POLICY_MIX[r.random_range(0..POLICY_MIX.len())];
     let mut session =
@@ -166,15 +173,16 @@ fn labelled(
 }
 
 /// The labelled state `index` of the run (`kind`, `robot`, `seed`), from the world of seed
-/// `seed + index / per_world`.
+/// `seed + index / per_world`, with at most `most_present` robots present (any number if none).
 pub fn sample(
     kind: WorldKind,
     robot: &str,
     seed: u64,
     index: usize,
     per_world: usize,
+    most_present: Option<usize>,
 ) -> Result<Sample, CoreError> {
-    let (at, _) = reach(kind, robot, seed, index, per_world)?;
+    let (at, _) = reach(kind, robot, seed, index, per_world, most_present)?;
     let mut one = labelled(&at.world, at.world_seed, robot, std::slice::from_ref(&at.state), index as u64)?;
     Ok(one.remove(0))
 }
@@ -190,8 +198,9 @@ pub fn candidate_group(
     seed: u64,
     index: usize,
     per_world: usize,
+    most_present: Option<usize>,
 ) -> Result<Vec<Sample>, CoreError> {
-    let (at, mut r) = reach(kind, robot, seed, index, per_world)?;
+    let (at, mut r) = reach(kind, robot, seed, index, per_world, most_present)?;
     let world = &at.world;
     let actor = &at.present[r.random_range(0..at.present.len())];
     let task = world.responsibilities(actor)?.draw(r.random::<f64>()).clone();
@@ -391,23 +400,24 @@ mod tests {
     #[test]
     #[cfg_attr(not(feature = "shipped-models"), ignore = "the policy mix plans with the shipped models")]
     fn samples_are_labelled_by_the_oracle_and_depend_only_on_seed_and_index() {
-        let a = sample(WorldKind::Restaurant, "cook", 7, 3, 2).unwrap();
-        let b = sample(WorldKind::Restaurant, "cook", 7, 3, 2).unwrap();
+        let a = sample(WorldKind::Restaurant, "cook", 7, 3, 2, None).unwrap();
+        let b = sample(WorldKind::Restaurant, "cook", 7, 3, 2, None).unwrap();
         assert_eq!(a, b);
         assert_eq!(a.world_seed, 8, "index 3 with 2 states per world is in the second world");
         assert!(a.label > 0.0, "the cook always has work to expect");
-        let other = sample(WorldKind::Restaurant, "cook", 7, 2, 2).unwrap();
+        let other = sample(WorldKind::Restaurant, "cook", 7, 2, 2, None).unwrap();
         assert_eq!(other.world_seed, 8);
         assert_ne!(a.features, other.features, "two states of one world differ");
-        assert!(sample(WorldKind::Restaurant, "chef", 7, 0, 2).is_err());
+        assert!(sample(WorldKind::Restaurant, "chef", 7, 0, 2, None).is_err());
     }
 
     #[test]
     #[cfg_attr(not(feature = "shipped-models"), ignore = "the policy mix plans with the shipped models")]
     fn a_candidate_group_is_the_ends_of_one_steps_candidates_labelled_by_the_oracle() {
-        let groups: Vec<Vec<Sample>> =
-            (0..6).map(|i| candidate_group(WorldKind::Restaurant, "cleaner", 11, i, 3).unwrap()).collect();
-        assert_eq!(groups[4], candidate_group(WorldKind::Restaurant, "cleaner", 11, 4, 3).unwrap());
+        let groups: Vec<Vec<Sample>> = (0..6)
+            .map(|i| candidate_group(WorldKind::Restaurant, "cleaner", 11, i, 3, None).unwrap())
+            .collect();
+        assert_eq!(groups[4], candidate_group(WorldKind::Restaurant, "cleaner", 11, 4, 3, None).unwrap());
         for (i, g) in groups.iter().enumerate() {
             assert!(!g.is_empty());
             assert!(g.iter().all(|s| s.group == i as u64 && s.world_seed == 11 + i as u64 / 3));
@@ -416,19 +426,40 @@ mod tests {
             groups.iter().find(|g| g.len() > 1).expect("some step has candidates besides its base plan");
         assert!(big.windows(2).any(|w| w[0].features != w[1].features), "candidates end in different states");
         // The labels are the oracle's on each end, as `sample` labels a state.
-        let (at, _) = reach(WorldKind::Restaurant, "cleaner", 11, 0, 3).unwrap();
-        let alone = sample(WorldKind::Restaurant, "cleaner", 11, 0, 3).unwrap();
+        let (at, _) = reach(WorldKind::Restaurant, "cleaner", 11, 0, 3, None).unwrap();
+        let alone = sample(WorldKind::Restaurant, "cleaner", 11, 0, 3, None).unwrap();
         let again =
             labelled(&at.world, at.world_seed, "cleaner", std::slice::from_ref(&at.state), 0).unwrap();
         assert_eq!(again, vec![alone]);
     }
 
     #[test]
+    fn at_most_two_robots_present_keeps_the_labelled_one_and_changes_nothing_else() {
+        let mut trimmed = 0;
+        for i in 0..10 {
+            let (all, _) = reach(WorldKind::Restaurant, "server", 3, i, 4, None).unwrap();
+            let (two, _) = reach(WorldKind::Restaurant, "server", 3, i, 4, Some(2)).unwrap();
+            assert!(
+                two.present.len() <= 2 && two.present.contains(&"server".to_string()),
+                "{:?}",
+                two.present
+            );
+            assert!(two.present.iter().all(|r| all.present.contains(r)));
+            if all.present.len() <= 2 {
+                assert_eq!(two.state, all.state, "sample {i} needed no trimming");
+            } else {
+                trimmed += 1;
+            }
+        }
+        assert!(trimmed > 0, "no sample had all three robots present");
+    }
+
+    #[test]
     #[cfg_attr(not(feature = "shipped-models"), ignore = "the policy mix plans with the shipped models")]
     fn the_file_reads_back_and_foreign_files_are_refused() {
         let mut samples: Vec<Sample> =
-            (0..3).map(|i| sample(WorldKind::Home, "living", 1, i, 2).unwrap()).collect();
-        samples.extend(candidate_group(WorldKind::Home, "living", 1, 3, 2).unwrap());
+            (0..3).map(|i| sample(WorldKind::Home, "living", 1, i, 2, None).unwrap()).collect();
+        samples.extend(candidate_group(WorldKind::Home, "living", 1, 3, 2, None).unwrap());
         let info = DatasetInfo { kind: WorldKind::Home, robot: "living".into(), seed: 1 };
         let bytes = encode(&info, &samples);
         assert_eq!((u64::from_le_bytes(bytes[..8].try_into().unwrap()) + 8) % 8, 0);

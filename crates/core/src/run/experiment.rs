@@ -3,7 +3,7 @@
 //! proactive run with a free helper absent, idle or readying the world — and what is reported
 //! of them. Files, progress and output formats are the caller's (`courtesy bench`).
 
-use crate::anticipatory_cost::{Estimator, EstimatorKind, Shared};
+use crate::anticipatory_cost::{Estimator, EstimatorKind, ScreenedBy, Shared};
 use crate::cost::plan_seconds;
 use crate::error::CoreError;
 use crate::focused_sampling::SamplingOptions;
@@ -191,6 +191,17 @@ pub struct SequenceRecord {
     pub runs: BTreeMap<String, ArmRecord>,
 }
 
+/// The estimator of `options`; with imagined sampling, one that cannot screen proposals (the
+/// oracle) has them screened by the learned models.
+fn estimator_for(world: &World, options: &ExperimentOptions) -> Result<Box<dyn Estimator>, CoreError> {
+    let estimator = options.estimator.build(world)?;
+    if options.sampling.imagine.is_none() || estimator.screens_proposals() {
+        return Ok(estimator);
+    }
+    let screen = EstimatorKind::Learned.build(world)?;
+    Ok(Box::new(ScreenedBy { exact: estimator, screen }))
+}
+
 /// Plans sequence `seed` of `setting` in the `kind` world of that seed under every arm: the same
 /// world and tasks for all, one estimator shared by all (the oracle's cache is exact, so sharing
 /// only saves time).
@@ -202,7 +213,7 @@ pub fn run_setting_sequence(
 ) -> Result<SequenceRecord, CoreError> {
     let world = World::generate(kind, seed);
     let tasks = draw_sequence(&world, &setting.tasked, options.tasks_per_robot, seed)?;
-    let shared = Shared::new(options.estimator.build(&world)?);
+    let shared = Shared::new(estimator_for(&world, options)?);
     let estimator = || -> Result<Box<dyn Estimator>, CoreError> { Ok(Box::new(shared.clone())) };
     let mut runs = BTreeMap::new();
     for &arm in &setting.arms {
@@ -298,6 +309,10 @@ pub struct ProxyProfile {
     pub accepted: f64,
     /// Screened sampling only: proxies per step whose search from the start the screen skipped.
     pub screened_out: f64,
+    /// Imagined sampling only: proposals imagined per step.
+    pub imagined: f64,
+    /// Imagined sampling only: of those, screened in per step (their future beat the base plan's).
+    pub screened_in: f64,
     /// States expanded per solved proxy (NaN for none).
     pub expanded_per_solved: f64,
     /// States expanded per proxy planned but not solved (NaN for none).
@@ -319,6 +334,8 @@ impl ProxyProfile {
             solved: per_step(|p| p.proxies.solved as f64),
             accepted: per_step(|p| (p.proxies.accepted + p.proxies.composed) as f64),
             screened_out: per_step(|p| p.proxies.screened_out as f64),
+            imagined: per_step(|p| p.proxies.imagined as f64),
+            screened_in: per_step(|p| p.proxies.screened_in as f64),
             expanded_per_solved: ratio(sum(|p| p.proxies.expanded_solved as f64), solved),
             expanded_per_failed: ratio(sum(|p| p.proxies.expanded_failed as f64), failed),
             evaluated: per_step(|p| p.proxies.evaluated as f64),

@@ -10,6 +10,7 @@ use crate::world::fact::Fact;
 use crate::world::layout::{Layout, Point};
 use crate::world::{home, restaurant};
 use crate::world::{Object, World, WorldKind};
+use courtesy_planner::{Grounded, State};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -255,6 +256,112 @@ pub fn apply_all(world: &World, edits: &[Edit]) -> Result<World, (usize, CoreErr
         w = apply(&w, e).map_err(|err| (i, err))?;
     }
     Ok(w)
+}
+
+/// `state`, a state of `world`'s grounded task, after `edit`: for the edits that change only
+/// what a state holds (an object moved, an object's state set, a robot moved). The rules are
+/// [`apply`]'s (the stove holds one item, a state must be one the object has, food is cooked
+/// only where there is food to cook, a robot stands only where it reaches), and an object in a
+/// robot's hand stays there. Focused sampling imagines with it where a proposal would leave the
+/// world, without planning.
+pub fn apply_to_state(
+    world: &World,
+    grounded: &Grounded,
+    state: &State,
+    edit: &Edit,
+) -> Result<State, CoreError> {
+    change_state(world, grounded, state, edit)
+        .map_err(|reason| CoreError::Edit { edit: edit.to_string(), reason })
+}
+
+fn change_state(world: &World, grounded: &Grounded, state: &State, edit: &Edit) -> Result<State, String> {
+    let id =
+        |text: String| grounded.fact(&text).ok_or_else(|| format!("`{text}` is not a fact of this world"));
+    let holds = |text: String| grounded.fact(&text).is_some_and(|i| state.has(i));
+    let mut next = state.clone();
+    match edit {
+        Edit::MoveObject { object, to } => {
+            if !world.objects.iter().any(|o| o.name == *object) {
+                return Err(format!("there is no object `{object}`"));
+            }
+            find_fixture(&world.layout, to)?;
+            let target = id(format!("(at {object} {to})"))?;
+            let here = world.layout.fixtures.iter().find(|f| holds(format!("(at {object} {})", f.name)));
+            let here = here.ok_or_else(|| format!("`{object}` is in a robot's hand"))?;
+            if here.name == *to {
+                return Ok(next);
+            }
+            let stove = world.kind == WorldKind::Restaurant;
+            if stove && to == "stove" {
+                let on_it = world.objects.iter().find(|o| holds(format!("(at {} stove)", o.name)));
+                if let Some(o) = on_it {
+                    return Err(format!("the stove holds one item and `{}` is on it", o.name));
+                }
+            }
+            next.remove(id(format!("(at {object} {})", here.name))?);
+            next.insert(target);
+            if stove && (here.name == "stove" || to == "stove") {
+                let occupied = id("(occupied stove)".to_string())?;
+                if to == "stove" {
+                    next.insert(occupied);
+                } else {
+                    next.remove(occupied);
+                }
+            }
+        }
+        Edit::SetState { object, state: which, on } => {
+            let class = match world.objects.iter().find(|o| o.name == *object) {
+                Some(o) => o.class.clone(),
+                None => match world.layout.fixtures.iter().find(|f| f.name == *object) {
+                    Some(f) => f.class.clone(),
+                    None => return Err(format!("there is no object `{object}`")),
+                },
+            };
+            if !states_of(world.kind, &class).iter().any(|s| s == which) {
+                return Err(format!("`{which}` does not apply to `{object}` (a {class})"));
+            }
+            let fact = match which.strip_prefix("contains-") {
+                Some(food) => format!("(contains {object} {food})"),
+                None => format!("({which} {object})"),
+            };
+            if *on && which == "cooked" {
+                let food = restaurant::FOOD_NAMES.iter().find(|f| holds(format!("(contains {object} {f})")));
+                if food.is_none_or(|f| restaurant::needs_cooking(f) != Some(true)) {
+                    return Err(format!("`{object}` holds nothing to cook"));
+                }
+            }
+            if *on {
+                next.insert(id(fact)?);
+            } else {
+                next.remove(id(fact)?);
+                if which.starts_with("contains-") {
+                    if let Some(cooked) = grounded.fact(&format!("(cooked {object})")) {
+                        next.remove(cooked);
+                    }
+                }
+            }
+        }
+        Edit::MoveRobot { robot, to } => {
+            let r = world.robot(robot).map_err(|e| e.to_string())?;
+            find_fixture(&world.layout, to)?;
+            if !r.reach.contains(to) {
+                return Err(format!("the {robot} cannot reach `{to}`"));
+            }
+            for f in &world.layout.fixtures {
+                if let Some(i) = grounded.fact(&format!("(robot-at {robot} {})", f.name)) {
+                    next.remove(i);
+                }
+            }
+            next.insert(id(format!("(robot-at {robot} {to})"))?);
+        }
+        other => {
+            return Err(format!(
+                "`{other}` changes the world, not a state: only moving an object or a robot and \
+                 setting a state change a state"
+            ))
+        }
+    }
+    Ok(next)
 }
 
 fn fixture_names(layout: &Layout) -> String {
@@ -559,6 +666,57 @@ mod tests {
         ] {
             assert!(matches!(bad.parse::<Edit>(), Err(CoreError::Scenario { .. })), "{bad}");
         }
+    }
+
+    #[test]
+    fn a_state_edited_is_the_edited_worlds_state_and_illegal_edits_are_refused() {
+        let w = restaurant();
+        let g = w.grounded().unwrap();
+        let robots = w.robot_ids();
+        let facts = |w: &World, s: &State| {
+            let mut v = w.describe(s).unwrap();
+            v.sort();
+            v
+        };
+        let (mut world, mut state) = (w.clone(), w.initial_state(&robots).unwrap());
+        for text in [
+            "mvo:pan1:stove",
+            "mvo:bowl1:sink",
+            "set:bowl1:dirty:1",
+            "set:pan1:contains-oats:1",
+            "set:pan1:cooked:1",
+            "set:pan1:contains-oats:0",
+            "mvo:pan1:rack",
+            "mvr:cook:stove",
+        ] {
+            let e = edit(text);
+            world = apply(&world, &e).unwrap();
+            state = apply_to_state(&w, &g, &state, &e).unwrap();
+            let expected = facts(&world, &world.initial_state(&robots).unwrap());
+            assert_eq!(facts(&w, &state), expected, "after {text}");
+        }
+        let on_stove = apply_to_state(&w, &g, &state, &edit("mvo:pan2:stove")).unwrap();
+        let err = apply_to_state(&w, &g, &on_stove, &edit("mvo:pan1:stove")).unwrap_err().to_string();
+        assert!(err.contains("the stove holds one item and `pan2` is on it"), "{err}");
+        let refused = [
+            ("set:pan1:cooked:1", "holds nothing to cook"),
+            ("set:bowl1:cooked:0", "`cooked` does not apply to `bowl1`"),
+            ("mvr:cleaner:stove", "the cleaner cannot reach `stove`"),
+            ("mvo:pan9:sink", "there is no object `pan9`"),
+            ("mvo:pan1:roof", "there is no fixture `roof`"),
+            ("rmo:pan1", "changes the world, not a state"),
+        ];
+        for (text, why) in refused {
+            let err = apply_to_state(&w, &g, &state, &edit(text)).unwrap_err().to_string();
+            assert!(err.contains(why) && err.contains(text), "{text}: {err}");
+        }
+        // An object in a robot's hand is not moved by hand.
+        let pan = g.fact("(at pan1 rack)").unwrap();
+        let mut held = state.clone();
+        held.remove(pan);
+        held.insert(g.fact("(holding cook pan1)").unwrap());
+        let err = apply_to_state(&w, &g, &held, &edit("mvo:pan1:sink")).unwrap_err().to_string();
+        assert!(err.contains("`pan1` is in a robot's hand"), "{err}");
     }
 
     #[test]
