@@ -71,6 +71,9 @@ pub enum CoreError {
         /// Why not.
         reason: String,
     },
+    /// An estimator's screen of focused sampling's proposals that did not answer each of them.
+    #[error("focused sampling's screen: {0}")]
+    Screen(String),
     /// A feature schema that does not read, or a world it cannot describe.
     #[error("scene-graph schema: {0}")]
     Schema(String),

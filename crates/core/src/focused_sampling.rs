@@ -57,7 +57,9 @@ pub struct SamplingOptions {
     pub screen: bool,
     /// Whether an estimator cheap enough to ask of every proposal screens a wide pool of them
     /// on imagined states before any is planned ([`imagined_sampling`]; it then replaces
-    /// `max_proxies`, `placements_per_object` and `screen`). Off by default.
+    /// `max_proxies`, `placements_per_object` and `screen`). Off by default. An estimator that
+    /// cannot screen (the oracle alone) samples as without it; `courtesy bench` gives the oracle
+    /// the learned models' screen ([`crate::anticipatory_cost::ScreenedBy`]).
     pub imagine: Option<ImaginedScreen>,
 }
 
@@ -103,7 +105,8 @@ impl Candidate {
 /// solved and kept, and the search effort, so that a user can see where sampling's time goes.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct SamplingReport {
-    /// Proxies proposed (at most [`SamplingOptions::max_proxies`]).
+    /// Proxies proposed (at most [`SamplingOptions::max_proxies`]; in imagined sampling, at
+    /// most [`ImaginedScreen::pool`]).
     pub proposed: u32,
     /// Of those, the ones planned (the rest already held at the base plan's end, or
     /// contradicted the goal); in screened sampling, the searches made, from the base plan's
@@ -124,8 +127,9 @@ pub struct SamplingReport {
     /// plan and a suffix), and kept as candidates.
     #[serde(default)]
     pub composed: u32,
-    /// Screened sampling only: proxies whose search from the start was skipped, because the
-    /// future their composed plan leaves could not beat the best candidate.
+    /// Screened sampling: proxies whose search from the start was skipped, because the future
+    /// their composed plan leaves could not beat the best candidate; imagined sampling: the
+    /// imagined proposals not planned.
     #[serde(default)]
     pub screened_out: u32,
     /// Imagined sampling only: proposals whose direct edits were legal and imagined an end of

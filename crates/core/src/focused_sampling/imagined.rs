@@ -82,6 +82,13 @@ pub fn imagined_sampling(
     let ends: Vec<State> =
         std::iter::once(base_end.clone()).chain(imagined.iter().map(|(e, _, _)| e.clone())).collect();
     let future = screen(&ends)?;
+    if future.len() != ends.len() {
+        return Err(CoreError::Screen(format!(
+            "the screen gave {} values for {} imagined ends",
+            future.len(),
+            ends.len()
+        )));
+    }
     let mut order: Vec<usize> = (0..imagined.len()).filter(|&i| future[i + 1] < future[0]).collect();
     order.sort_by(|&a, &b| future[a + 1].total_cmp(&future[b + 1]).then(a.cmp(&b)));
     report.screened_in = order.len() as u32;
@@ -134,7 +141,8 @@ pub(crate) fn imagine(
     });
     if let (Some(robot), Some(to)) = (acting, last_place) {
         let beside = Edit::MoveRobot { robot: robot.to_string(), to: to.clone() };
-        // A robot that cannot reach the fixture had help; it stays where it was.
+        // A robot that cannot reach the fixture stays where it was (such a proposal is not
+        // refused here: its search then finds no plan, as a help call cannot place things).
         if let Ok(moved) = apply_to_state(world, grounded, &state, &beside) {
             state = moved;
         }
@@ -288,6 +296,10 @@ mod tests {
             assert!(goal.holds(&c.end) && c.help_calls <= candidates[0].help_calls);
             assert_eq!(c.end, c.plan.end_state(g.task(), &start));
         }
+        // A screen that does not answer every imagined end is an error, not a panic.
+        let mut short = |_: &[State]| Ok(vec![0.0]);
+        let err = imagined_sampling(&world, &g, &start, &goal, &base, &options, &mut short).unwrap_err();
+        assert!(err.to_string().contains("values for"), "{err}");
         // An estimator that fails fails the sampling.
         let mut broken = |_: &[State]| Err(CoreError::UnknownPolicy("none".into()));
         assert!(imagined_sampling(&world, &g, &start, &goal, &base, &options, &mut broken).is_err());

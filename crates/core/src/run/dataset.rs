@@ -434,6 +434,7 @@ mod tests {
     }
 
     #[test]
+    #[cfg_attr(not(feature = "shipped-models"), ignore = "the policy mix plans with the shipped models")]
     fn at_most_two_robots_present_keeps_the_labelled_one_and_changes_nothing_else() {
         let mut trimmed = 0;
         for i in 0..10 {

@@ -307,7 +307,8 @@ pub struct ProxyProfile {
     pub solved: f64,
     /// Kept as candidates per step (screened sampling's composed plans included).
     pub accepted: f64,
-    /// Screened sampling only: proxies per step whose search from the start the screen skipped.
+    /// Screened sampling: proxies per step whose search from the start the screen skipped;
+    /// imagined sampling: imagined proposals per step not planned.
     pub screened_out: f64,
     /// Imagined sampling only: proposals imagined per step.
     pub imagined: f64,
