@@ -219,6 +219,20 @@ pub fn focused_sampling(
 /// terminal states, in plan-cost units: how [`screened_sampling`] asks the policy's estimator.
 pub type Screen<'a> = dyn FnMut(&[State]) -> Result<Vec<f64>, CoreError> + 'a;
 
+/// `screen`'s value for each of `ends`: a screen that does not answer each one is an error, so
+/// neither sampler indexes past its answer or pairs values with the wrong ends.
+fn screen_each(screen: &mut Screen<'_>, ends: &[State]) -> Result<Vec<f64>, CoreError> {
+    let values = screen(ends)?;
+    if values.len() != ends.len() {
+        return Err(CoreError::Screen(format!(
+            "the screen gave {} values for {} terminal states",
+            values.len(),
+            ends.len()
+        )));
+    }
+    Ok(values)
+}
+
 /// Focused sampling screened by the estimator (see the module's documentation): the base plan,
 /// then every proxy's composed plan (the base plan and a suffix from its end) in the order the
 /// proxies were proposed, then the plans from the start of the proxies that passed the screen,
@@ -260,7 +274,7 @@ pub fn screened_sampling(
     }
     // The screen: each candidate's total so far, and what a proxy could at best achieve.
     let ends: Vec<State> = out.iter().map(|c| c.end.clone()).collect();
-    let future = screen(&ends)?;
+    let future = screen_each(screen, &ends)?;
     let totals = out.iter().zip(&future).map(|(c, f)| c.plan.cost as f64 + f);
     let mut best_total = totals.fold(f64::INFINITY, f64::min);
     let mut order: Vec<(f64, Goal, usize)> =
@@ -281,7 +295,7 @@ pub fn screened_sampling(
             continue;
         }
         report.accepted += 1;
-        let value = screen(std::slice::from_ref(&end))?[0];
+        let value = screen_each(screen, std::slice::from_ref(&end))?[0];
         best_total = best_total.min(plan.cost as f64 + value);
         let augmentation = out[i].augmentation.clone();
         out.push(Candidate { augmentation, plan, end, help_calls: help });
@@ -593,6 +607,10 @@ mod tests {
             })
         };
         assert!(screened_sampling(&world, &g, &start, &goal, &base, &options, &mut broken).is_err());
+        // A screen that does not answer every terminal state is an error, not a panic.
+        let mut short = |_: &[State]| Ok(Vec::new());
+        let err = screened_sampling(&world, &g, &start, &goal, &base, &options, &mut short).unwrap_err();
+        assert!(err.to_string().contains("values for"), "{err}");
     }
 
     #[test]

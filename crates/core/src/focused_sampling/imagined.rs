@@ -11,8 +11,8 @@
 //! while the searches stay as few as the narrow pool's.
 
 use super::{
-    interleave, joint, object_proposals, proxy_goal, touched_objects, within_bounds, Candidate, Proxy,
-    SamplingOptions, SamplingReport, Screen,
+    interleave, joint, object_proposals, proxy_goal, screen_each, touched_objects, within_bounds, Candidate,
+    Proxy, SamplingOptions, SamplingReport, Screen,
 };
 use crate::error::CoreError;
 use crate::planning::proxy_search_portfolio;
@@ -81,14 +81,7 @@ pub fn imagined_sampling(
     report.imagined = imagined.len() as u32;
     let ends: Vec<State> =
         std::iter::once(base_end.clone()).chain(imagined.iter().map(|(e, _, _)| e.clone())).collect();
-    let future = screen(&ends)?;
-    if future.len() != ends.len() {
-        return Err(CoreError::Screen(format!(
-            "the screen gave {} values for {} imagined ends",
-            future.len(),
-            ends.len()
-        )));
-    }
+    let future = screen_each(screen, &ends)?;
     let mut order: Vec<usize> = (0..imagined.len()).filter(|&i| future[i + 1] < future[0]).collect();
     order.sort_by(|&a, &b| future[a + 1].total_cmp(&future[b + 1]).then(a.cmp(&b)));
     report.screened_in = order.len() as u32;
