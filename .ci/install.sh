@@ -49,3 +49,18 @@ if ! "$venv/bin/python" -c "import torch, onnx, onnxscript, onnxruntime, safeten
   python3 -m venv "$venv"
   "$venv/bin/pip" install --quiet --disable-pip-version-check -r models/train/requirements.txt
 fi
+
+# The real engines the sharding tests run against (tests/engines/): a one-node Slurm cluster
+# (Debian's slurm-wlm and munge, started on localhost by the test itself) and Downward Lab
+# (PyPI's lab, in its own environment; COURTESY_LAB_VENV points at an existing one).
+if ! command -v slurmctld >/dev/null || ! command -v slurmd >/dev/null || ! command -v munged >/dev/null; then
+  echo "install: slurm-wlm + munge (Debian)"
+  apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq slurm-wlm munge >/dev/null
+fi
+labvenv=${COURTESY_LAB_VENV:-.venv-lab}
+if ! "$labvenv/bin/python" -c "import lab" 2>/dev/null; then
+  echo "install: Downward Lab (PyPI lab 8.10) into $labvenv"
+  python3 -m venv "$labvenv"
+  "$labvenv/bin/pip" install --quiet --disable-pip-version-check lab==8.10
+fi

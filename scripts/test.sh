@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs every test: native (`cargo test`), in headless Chromium (`wasm-pack test`), the trainer's
-# smoke run, the web app end to end in a real Chromium page (`cargo xtask e2e`), and a minute of
-# fuzzing per target (`scripts/fuzz.sh`).
+# smoke run, the web app end to end in a real Chromium page (`cargo xtask e2e`), sharded runs on
+# a real Slurm cluster and in Downward Lab (`tests/engines/`), and a minute of fuzzing per target
+# (`scripts/fuzz.sh`).
 # On a fresh machine it first installs what is missing (see .ci/install.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -38,6 +39,12 @@ bash models/train/smoke.sh target/debug/courtesy
 # again with other features).
 phase "the web app end to end in Chromium (cargo xtask e2e)"
 cargo xtask e2e --cli target/debug/courtesy
+
+# Sharded runs on the engines labs use: a Slurm array job on a one-node cluster started here,
+# and a Downward Lab experiment with lab's local environment; each checks the merged report.
+phase "the real engines: a Slurm array job and a Downward Lab experiment (tests/engines)"
+bash tests/engines/slurm.sh target/debug/courtesy
+bash tests/engines/lab.sh target/debug/courtesy "${COURTESY_LAB_VENV:-.venv-lab}/bin/python"
 
 phase "fuzzing, 60 s per target (scripts/fuzz.sh)"
 FUZZ_SEED=1 bash scripts/fuzz.sh 60

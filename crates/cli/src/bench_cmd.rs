@@ -8,6 +8,7 @@ use crate::paper::paper_row;
 use crate::plot::{line_chart, Series};
 use crate::progress::{duration, Progress};
 use crate::results_file::{Header, ResultsFile};
+use crate::shard::Shard;
 use courtesy_core::focused_sampling::ImaginedScreen;
 use courtesy_core::run::experiment::ProxyProfile;
 use courtesy_core::run::experiment::{
@@ -96,6 +97,26 @@ pub struct BenchArgs {
     /// Worker threads (default: one per core).
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Run only shard K of N of the sequences (K from 1): those whose seed minus `--seed` is
+    /// K-1 modulo N, into `<out>/<world>-<row>.shard-K-of-N.jsonl` (resumed like an unsharded
+    /// run). Join the shards with `--merge`.
+    #[arg(long, value_parser = parse_shard, conflicts_with = "merge")]
+    pub shard: Option<Shard>,
+    /// Run nothing: join the shard files of these settings found in these folders into the
+    /// report, CSV, JSON, plots and results file an unsharded run writes to `--out`. A shard
+    /// of other settings, a missing, doubled or unfinished shard, or overlapping shards are
+    /// refused, by file and field.
+    #[arg(long, num_args = 1.., value_name = "DIR", conflicts_with = "fresh")]
+    pub merge: Vec<PathBuf>,
+    /// Also write the run's figures as a flat JSON object for Downward Lab's parsers
+    /// (docs/cli.md, experiments/README.md): coverage, error, and per row and policy the
+    /// sequences' summed and mean costs, help calls and failed tasks.
+    #[arg(long)]
+    pub properties: Option<PathBuf>,
+}
+
+fn parse_shard(s: &str) -> Result<Shard, String> {
+    s.parse()
 }
 
 /// An arm's colour in the plots.
@@ -131,6 +152,9 @@ struct Report {
     /// breadth and, for the oracle, who screened).
     sampling: String,
     configs: Vec<Row>,
+    /// The shard this run ran (`--shard`); absent from a whole or merged run's report.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    shard: Option<String>,
     wall_s: f64,
 }
 
@@ -166,9 +190,16 @@ pub fn run(args: &BenchArgs) -> Result<(String, i32), Failure> {
         WorldKind::Home => 100,
     });
     seed_end(args.seed, sequences)?;
+    if let Some(shard) = args.shard {
+        if shard.share_of(sequences as u64) == 0 {
+            return Err(Failure::input(format!(
+                "--shard {shard}: {sequences} sequences give shard {shard} none; cut them into at most {sequences} shards"
+            )));
+        }
+    }
     std::fs::create_dir_all(&args.out)
         .map_err(|e| Failure::input(format!("cannot create `{}`: {e}", args.out.display())))?;
-    for (option, path) in [("--json", &args.json), ("--csv", &args.csv)] {
+    for (option, path) in [("--json", &args.json), ("--csv", &args.csv), ("--properties", &args.properties)] {
         if let Some(path) = path {
             crate::load::check_output(option, path)?;
         }
@@ -179,11 +210,17 @@ pub fn run(args: &BenchArgs) -> Result<(String, i32), Failure> {
         .map_err(|e| Failure::input(format!("cannot start worker threads: {e}")))?;
     let clock = Instant::now();
     let mut rows = Vec::new();
+    let mut totals = Vec::new();
     for setting in &settings {
-        let records = pool.install(|| run_setting(args, setting, sequences))?;
+        let records = if args.merge.is_empty() {
+            pool.install(|| run_setting(args, setting, sequences))?
+        } else {
+            merge_setting(args, setting, sequences)?
+        };
         write_plot(args, kind, setting, &records)?;
         let paper = paper_row(kind.name(), &setting.tasked, args.proactive);
         rows.push(Row { summary: summarise(setting, &records), paper, setting: setting.clone() });
+        totals.push(crate::properties::RowTotals::of(setting, &records));
     }
     let report = Report {
         world: kind.name().to_string(),
@@ -191,9 +228,22 @@ pub fn run(args: &BenchArgs) -> Result<(String, i32), Failure> {
         estimator: args.estimator,
         sampling: sampling_label(args),
         configs: rows,
+        shard: args.shard.map(|s| s.to_string()),
         wall_s: clock.elapsed().as_secs_f64(),
     };
     write_outputs(args, &report)?;
+    if let Some(path) = &args.properties {
+        let value = crate::properties::bench(
+            &report.world,
+            report.estimator,
+            &report.sampling,
+            args.seed,
+            report.shard.as_deref(),
+            report.wall_s,
+            &totals,
+        );
+        crate::properties::write(path, &value)?;
+    }
     Ok((table(&report, args), 0))
 }
 
@@ -257,6 +307,7 @@ fn header(args: &BenchArgs, setting: &Setting) -> Header {
         anneal_iterations: if setting.is_proactive() { args.anneal_iterations } else { 0 },
         screen: args.screen,
         imagine: imagine(args),
+        shard: args.shard,
     }
 }
 
@@ -271,15 +322,24 @@ fn run_setting(
     setting: &Setting,
     sequences: usize,
 ) -> Result<Vec<SequenceRecord>, Failure> {
-    let path = args.out.join(format!("{}-{}.jsonl", args.world.name(), setting.name));
+    let stem = results_stem(args, setting);
+    let path = match args.shard {
+        Some(shard) => args.out.join(format!("{stem}.{}.jsonl", shard.file_tag())),
+        None => args.out.join(format!("{stem}.jsonl")),
+    };
     let file = ResultsFile::open(&path, &header(args, setting), args.fresh)?;
     let end = seed_end(args.seed, sequences)?;
+    let ours = |seed: u64| args.shard.is_none_or(|s| s.holds(seed - args.seed));
     let mut done: Vec<SequenceRecord> =
-        file.done.iter().filter(|r| (args.seed..end).contains(&r.seed)).cloned().collect();
+        file.done.iter().filter(|r| (args.seed..end).contains(&r.seed) && ours(r.seed)).cloned().collect();
     let todo: Vec<u64> =
-        (args.seed..end).filter(|s| done.binary_search_by_key(s, |r| r.seed).is_err()).collect();
+        (args.seed..end).filter(|&s| ours(s) && done.binary_search_by_key(&s, |r| r.seed).is_err()).collect();
     let options = options(args);
-    let progress = Progress::new(&setting.name, sequences, done.len());
+    let label = match args.shard {
+        Some(shard) => format!("{} shard {shard}", setting.name),
+        None => setting.name.clone(),
+    };
+    let progress = Progress::new(&label, done.len() + todo.len(), done.len());
     let fresh: Vec<Result<SequenceRecord, Failure>> = todo
         .par_iter()
         .map(|&seed| {
@@ -296,6 +356,28 @@ fn run_setting(
     }
     done.sort_by_key(|r| r.seed);
     Ok(done)
+}
+
+/// The results file's name without `.jsonl` (and without a shard's tag).
+fn results_stem(args: &BenchArgs, setting: &Setting) -> String {
+    format!("{}-{}", args.world.name(), setting.name)
+}
+
+/// `--merge`: the setting's sequences from the shards' files, written to `--out` as the
+/// results file an unsharded run would have left there.
+fn merge_setting(
+    args: &BenchArgs,
+    setting: &Setting,
+    sequences: usize,
+) -> Result<Vec<SequenceRecord>, Failure> {
+    let stem = results_stem(args, setting);
+    let seeds = args.seed..seed_end(args.seed, sequences)?;
+    let records = crate::merge::merged_records(&args.merge, &stem, &header(args, setting), seeds)?;
+    let file = ResultsFile::open(&args.out.join(format!("{stem}.jsonl")), &header(args, setting), true)?;
+    for r in &records {
+        file.append(r)?;
+    }
+    Ok(records)
 }
 
 /// The first seed after `sequences` sequences from `seed`.
@@ -437,12 +519,14 @@ fn table(report: &Report, args: &BenchArgs) -> String {
     let n = report.configs.first().map_or(0, |c| c.summary.sequences);
     let _ = writeln!(
         out,
-        "{} world, {} estimator, {} sampling, {n} sequences per row, seeds {}..{}: mean total cost [s] ± 95% CI (mean help calls)",
+        "{} world, {} estimator, {} sampling, {n} sequences per row, {}: mean total cost [s] ± 95% CI (mean help calls)",
         report.world,
         report.estimator,
         report.sampling,
-        report.seed,
-        report.seed.saturating_add(n as u64)
+        match &report.shard {
+            Some(shard) => format!("shard {shard} of seeds {}..", report.seed),
+            None => format!("seeds {}..{}", report.seed, report.seed.saturating_add(n as u64)),
+        }
     );
     for c in &report.configs {
         let paper = &c.paper;

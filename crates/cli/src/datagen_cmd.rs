@@ -5,6 +5,7 @@
 //! interrupted carries on where it stopped; the chunks are then joined into `<out>`.
 
 use crate::load::Failure;
+use crate::shard::Shard;
 use courtesy_core::run::dataset::{self, DatasetInfo, Sample, STATES_PER_WORLD};
 use courtesy_core::{World, WorldKind};
 use rayon::prelude::*;
@@ -49,6 +50,20 @@ pub struct DatagenArgs {
     /// The safetensors file to write.
     #[arg(long)]
     pub out: PathBuf,
+    /// Make only shard K of N of the chunks (K from 1): those whose number is K-1 modulo N,
+    /// into `<out>.parts/`, without joining them. Join with `--merge`, or by running the same
+    /// command without `--shard` where every shard wrote into one `<out>.parts/`.
+    #[arg(long, value_parser = parse_shard, conflicts_with = "merge")]
+    pub shard: Option<Shard>,
+    /// Make nothing: join the chunks that shards of this same command left in these `.parts`
+    /// folders into `--out`, exactly the file an unsharded run writes. A folder of other
+    /// settings, a missing chunk or one found twice is refused, by name.
+    #[arg(long, num_args = 1.., value_name = "PARTS_DIR")]
+    pub merge: Vec<PathBuf>,
+}
+
+fn parse_shard(s: &str) -> Result<Shard, String> {
+    s.parse()
 }
 
 fn input(e: impl std::fmt::Display) -> Failure {
@@ -80,6 +95,18 @@ pub fn run(args: &DatagenArgs) -> Result<(String, i32), Failure> {
         }
         stamp.push_str(&format!(" most-present {most}"));
     }
+    let chunks = args.states.div_ceil(args.chunk);
+    if let Some(shard) = args.shard {
+        if shard.share_of(chunks as u64) == 0 {
+            return Err(input(format!(
+                "--shard {shard}: {} states make {chunks} chunks of --chunk {}, none of them shard {shard}'s; cut them into at most {chunks} shards",
+                args.states, args.chunk
+            )));
+        }
+    }
+    if !args.merge.is_empty() {
+        return merge(args, &info, &stamp, chunks);
+    }
     fs::create_dir_all(&parts).map_err(|e| input(format!("{}: {e}", parts.display())))?;
     let stamp_file = parts.join("settings");
     match fs::read_to_string(&stamp_file) {
@@ -96,14 +123,13 @@ pub fn run(args: &DatagenArgs) -> Result<(String, i32), Failure> {
         }
     }
     let pool = rayon::ThreadPoolBuilder::new().num_threads(args.threads).build().map_err(input)?;
-    let chunks = args.states.div_ceil(args.chunk);
     let clock = Instant::now();
     let mut made = 0usize;
     let unit = if args.candidate_groups { "groups" } else { "states" };
     for c in 0..chunks {
         let path = part_path(&parts, c);
         let range = c * args.chunk..((c + 1) * args.chunk).min(args.states);
-        if path.exists() {
+        if path.exists() || args.shard.is_some_and(|s| !s.holds(c as u64)) {
             continue;
         }
         let groups: Vec<Vec<Sample>> = pool
@@ -139,24 +165,92 @@ pub fn run(args: &DatagenArgs) -> Result<(String, i32), Failure> {
         );
     }
     eprintln!();
-    let mut all = Vec::new();
+    if let Some(shard) = args.shard {
+        let mine = shard.share_of(chunks as u64);
+        return Ok((
+            format!(
+                "shard {shard}: its {mine} of {chunks} chunks are in {} ({made} {unit} made by this run in {:.1} s); when every shard is done, join them with the same command and --merge <each shard's .parts folder> instead of --shard\n",
+                parts.display(),
+                clock.elapsed().as_secs_f64()
+            ),
+            0,
+        ));
+    }
+    let paths: Vec<PathBuf> = (0..chunks).map(|c| part_path(&parts, c)).collect();
+    let summary = join(args, &info, &paths, made, clock)?;
+    fs::remove_dir_all(&parts).map_err(|e| input(format!("{}: {e}", parts.display())))?;
+    Ok((summary, 0))
+}
+
+/// `--merge`: the chunks in the shards' `.parts` folders joined into `--out`.
+fn merge(
+    args: &DatagenArgs,
+    info: &DatasetInfo,
+    stamp: &str,
+    chunks: usize,
+) -> Result<(String, i32), Failure> {
+    for dir in &args.merge {
+        let file = dir.join("settings");
+        let found = fs::read_to_string(&file).map_err(|e| {
+            input(format!("--merge `{}`: no settings file ({e}): not a datagen .parts folder", dir.display()))
+        })?;
+        if found.trim() != stamp {
+            return Err(input(format!(
+                "--merge `{}` holds chunks of another run ({}), not of this command ({stamp})",
+                dir.display(),
+                found.trim()
+            )));
+        }
+    }
+    let mut paths = Vec::new();
     for c in 0..chunks {
-        let path = part_path(&parts, c);
-        let bytes = fs::read(&path).map_err(|e| input(format!("{}: {e}", path.display())))?;
+        let name = part_path(Path::new(""), c);
+        let found: Vec<PathBuf> = args.merge.iter().map(|d| d.join(&name)).filter(|p| p.exists()).collect();
+        match found.as_slice() {
+            [one] => paths.push(one.clone()),
+            [] => {
+                return Err(input(format!(
+                    "chunk {c} (`{}`) is in none of the --merge folders: the shard that makes it (the K with K-1 = {c} modulo N) has not finished, or its folder is not among them",
+                    name.display()
+                )))
+            }
+            [a, b, ..] => {
+                return Err(input(format!(
+                    "chunk {c} is in two folders, `{}` and `{}`: merge each shard once",
+                    a.display(),
+                    b.display()
+                )))
+            }
+        }
+    }
+    let summary = join(args, info, &paths, 0, Instant::now())?;
+    Ok((summary, 0))
+}
+
+/// Joins the chunk files `paths`, in order, into `--out`; the samples and what to print.
+fn join(
+    args: &DatagenArgs,
+    info: &DatasetInfo,
+    paths: &[PathBuf],
+    made: usize,
+    clock: Instant,
+) -> Result<String, Failure> {
+    let unit = if args.candidate_groups { "groups" } else { "states" };
+    let mut all = Vec::new();
+    for path in paths {
+        let bytes = fs::read(path).map_err(|e| input(format!("{}: {e}", path.display())))?;
         let (_, samples) = dataset::decode(&bytes).map_err(|e| input(format!("{}: {e}", path.display())))?;
         all.extend(samples);
     }
-    fs::write(&args.out, dataset::encode(&info, &all))
+    fs::write(&args.out, dataset::encode(info, &all))
         .map_err(|e| input(format!("{}: {e}", args.out.display())))?;
-    fs::remove_dir_all(&parts).map_err(|e| input(format!("{}: {e}", parts.display())))?;
     let labels: Vec<f32> = all.iter().map(|s| s.label).collect();
     let mean = labels.iter().sum::<f32>() / labels.len() as f32;
     let worlds = all.iter().map(|s| s.world_seed).collect::<std::collections::BTreeSet<_>>().len();
     let groups = all.iter().map(|s| s.group).collect::<std::collections::BTreeSet<_>>().len();
     let in_groups =
         if args.candidate_groups { format!(" in {groups} candidate groups") } else { String::new() };
-    Ok((
-        format!(
+    let summary = format!(
             "wrote {}: {} states{in_groups} of {} worlds, robot {}, V_ap mean {mean:.1} s (min {:.1}, max {:.1}); {made} {unit} made by this run in {:.1} s\n",
             args.out.display(),
             all.len(),
@@ -165,7 +259,6 @@ pub fn run(args: &DatagenArgs) -> Result<(String, i32), Failure> {
             labels.iter().copied().fold(f32::INFINITY, f32::min),
             labels.iter().copied().fold(f32::NEG_INFINITY, f32::max),
             clock.elapsed().as_secs_f64()
-        ),
-        0,
-    ))
+        );
+    Ok(summary)
 }

@@ -9,12 +9,15 @@ mod bench_cmd;
 mod bench_planner;
 mod datagen_cmd;
 mod load;
+mod merge;
 mod model_cmd;
 mod paper;
 mod plan_cmd;
 mod plot;
 mod progress;
+mod properties;
 mod results_file;
+mod shard;
 mod simulate_cmd;
 mod validate_cmd;
 mod world_cmd;
@@ -145,6 +148,18 @@ fn main() -> ExitCode {
         Command::Datagen(a) => datagen_cmd::run(a),
         Command::Model(a) => model_cmd::run(a),
     };
+    // A run that failed before it had figures still tells Downward Lab's parser why.
+    if let Err(f) = &result {
+        let asked = match &cli.command {
+            Command::Plan(a) => a.properties.as_ref().map(|p| ("plan", p)),
+            Command::Simulate(a) => a.properties.as_ref().map(|p| ("simulate", p)),
+            Command::Bench(a) => a.properties.as_ref().map(|p| ("bench", p)),
+            _ => None,
+        };
+        if let Some((command, path)) = asked {
+            let _ = properties::write(path, &properties::of_failure(command, f));
+        }
+    }
     let (stdout, code, stderr) = match result {
         Ok((out, code)) => (out, code, String::new()),
         Err(f) => {

@@ -23,10 +23,51 @@ pub struct PlanArgs {
     /// Print one JSON object instead of the plan.
     #[arg(long)]
     pub json: bool,
+    /// Also write the run's figures for Downward Lab's parsers to this file: coverage, cost,
+    /// plan_length, expansions, generated, evaluations, search_time, total_time (seconds) and
+    /// error (`success`, `search-unsolvable`, `search-out-of-time`, ...).
+    #[arg(long)]
+    pub properties: Option<PathBuf>,
 }
 
 /// Runs `plan`; returns what to print and the exit code.
 pub fn run(args: &PlanArgs) -> Result<(String, i32), Failure> {
+    if let Some(path) = &args.properties {
+        crate::load::check_output("--properties", path)?;
+    }
+    let clock = Instant::now();
+    let (out, code, report) = solve(args)?;
+    if let Some(path) = &args.properties {
+        crate::properties::write(path, &properties(&report, clock.elapsed().as_secs_f64()))?;
+    }
+    Ok((out, code))
+}
+
+/// Lab's attributes of `plan`'s JSON report.
+fn properties(report: &serde_json::Value, total_time: f64) -> serde_json::Value {
+    let error = match (report["outcome"].as_str(), report["limit"].as_str()) {
+        (Some("solved"), _) => "success".to_string(),
+        (Some("unsolvable"), _) => "search-unsolvable".to_string(),
+        (_, Some(limit)) => format!("search-out-of-{limit}"),
+        _ => "unexplained".to_string(),
+    };
+    let seconds = |ms: &serde_json::Value| ms.as_f64().map(|ms| ms / 1e3);
+    let mut p = json!({
+        "command": "plan", "coverage": i32::from(report["solved"] == json!(true)), "error": error,
+        "expansions": report["expanded"], "generated": report["generated"], "evaluations": report["evaluated"],
+        "facts": report["facts"], "operators": report["operators"],
+        "parse_time": seconds(&report["parse_ms"]), "translator_time": seconds(&report["ground_ms"]),
+        "search_time": seconds(&report["search_ms"]), "total_time": total_time,
+    });
+    if let Some(cost) = report.get("cost") {
+        p["cost"] = cost.clone();
+        p["plan_length"] = json!(report["plan"].as_array().map_or(0, |a| a.len()));
+    }
+    p
+}
+
+/// Solves the task: what to print, the exit code and the JSON report.
+fn solve(args: &PlanArgs) -> Result<(String, i32, serde_json::Value), Failure> {
     // The time limit covers reading, grounding and search together.
     let deadline = Instant::now() + Duration::from_secs_f64(args.search.time_limit);
     let loaded = load(&args.domain, &args.problem)?;
@@ -37,7 +78,7 @@ pub fn run(args: &PlanArgs) -> Result<(String, i32), Failure> {
     let grounded = match grounded {
         Ok(g) => g,
         Err(GroundError::TimeLimit { stage }) => {
-            return Ok(out_of_time_grounding(args.json, loaded.parse_ms, ground_ms, stage))
+            return Ok(out_of_time_grounding(args.json, loaded.parse_ms, ground_ms, stage));
         }
         Err(e) => return Err(Failure::input(e.to_string())),
     };
@@ -85,7 +126,7 @@ pub fn run(args: &PlanArgs) -> Result<(String, i32), Failure> {
         }
     };
     if args.json {
-        return Ok((serde_json::to_string_pretty(&report).expect("json") + "\n", code));
+        return Ok((serde_json::to_string_pretty(&report).expect("json") + "\n", code, report));
     }
     let summary = format!(
         "; {} facts, {} operators; parse {:.1} ms, ground {:.1} ms, search {:.1} ms; {} expanded, {} generated\n",
@@ -97,18 +138,27 @@ pub fn run(args: &PlanArgs) -> Result<(String, i32), Failure> {
         s.expanded,
         s.generated
     );
-    Ok((human + &summary, code))
+    Ok((human + &summary, code, report))
 }
 
 /// What `plan` prints when the time limit passes before grounding finishes.
-fn out_of_time_grounding(json: bool, parse_ms: f64, ground_ms: f64, stage: &str) -> (String, i32) {
+fn out_of_time_grounding(
+    json: bool,
+    parse_ms: f64,
+    ground_ms: f64,
+    stage: &str,
+) -> (String, i32, serde_json::Value) {
     let message = format!("{} reached while grounding ({stage})", Limit::Time);
+    let report = json!({
+        "parse_ms": parse_ms, "ground_ms": ground_ms, "solved": false,
+        "outcome": "limit-reached", "limit": Limit::Time, "error": {"message": message},
+    });
     if json {
-        let report = json!({
-            "parse_ms": parse_ms, "ground_ms": ground_ms, "solved": false,
-            "outcome": "limit-reached", "limit": Limit::Time, "error": {"message": message},
-        });
-        return (serde_json::to_string_pretty(&report).expect("json") + "\n", exit::LIMIT);
+        return (serde_json::to_string_pretty(&report).expect("json") + "\n", exit::LIMIT, report);
     }
-    (format!("; no plan: {message}\n; parse {parse_ms:.1} ms, ground {ground_ms:.1} ms\n"), exit::LIMIT)
+    (
+        format!("; no plan: {message}\n; parse {parse_ms:.1} ms, ground {ground_ms:.1} ms\n"),
+        exit::LIMIT,
+        report,
+    )
 }

@@ -3,6 +3,7 @@
 //! resumes where it stopped and a longer run reuses a shorter one's sequences.
 
 use crate::load::Failure;
+use crate::shard::Shard;
 use courtesy_core::focused_sampling::ImaginedScreen;
 use courtesy_core::run::experiment::SequenceRecord;
 use courtesy_core::EstimatorKind;
@@ -46,6 +47,9 @@ pub struct Header {
     /// written without it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub imagine: Option<ImaginedScreen>,
+    /// The shard of the sequences this file holds (`--shard`); absent when it holds them all.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shard: Option<Shard>,
 }
 
 fn default_placements() -> usize {
@@ -97,19 +101,7 @@ fn read(path: &Path, header: &Header, fresh: bool) -> Result<Vec<SequenceRecord>
     if fresh || !path.exists() {
         return Ok(Vec::new());
     }
-    let file =
-        File::open(path).map_err(|e| Failure::input(format!("cannot read `{}`: {e}", path.display())))?;
-    let mut lines = std::io::BufReader::new(file).lines();
-    let first = match lines.next() {
-        Some(line) => line.map_err(|e| Failure::input(format!("cannot read `{}`: {e}", path.display())))?,
-        None => return Ok(Vec::new()),
-    };
-    let found: Header = serde_json::from_str(&first).map_err(|e| {
-        Failure::input(format!(
-            "`{}` line 1 is not a results header ({e}); delete it or pass --fresh",
-            path.display()
-        ))
-    })?;
+    let Some((found, records)) = read_file(path)? else { return Ok(Vec::new()) };
     if &found != header {
         return Err(Failure::input(format!(
             "`{}` holds results for other settings ({}); pass --fresh to discard them or --out to use another directory",
@@ -117,15 +109,80 @@ fn read(path: &Path, header: &Header, fresh: bool) -> Result<Vec<SequenceRecord>
             serde_json::to_string(&found).expect("json")
         )));
     }
+    Ok(records)
+}
+
+/// A results file's header and its complete records (those with every arm of the header), or
+/// nothing for an empty file.
+pub fn read_file(path: &Path) -> Result<Option<(Header, Vec<SequenceRecord>)>, Failure> {
+    let file =
+        File::open(path).map_err(|e| Failure::input(format!("cannot read `{}`: {e}", path.display())))?;
+    let mut lines = std::io::BufReader::new(file).lines();
+    let first = match lines.next() {
+        Some(line) => line.map_err(|e| Failure::input(format!("cannot read `{}`: {e}", path.display())))?,
+        None => return Ok(None),
+    };
+    let found: Header = serde_json::from_str(&first).map_err(|e| {
+        Failure::input(format!(
+            "`{}` line 1 is not a results header ({e}); delete it or pass --fresh",
+            path.display()
+        ))
+    })?;
     let mut records = Vec::new();
     for (i, line) in lines.enumerate() {
         let line = line.map_err(|e| Failure::input(format!("cannot read `{}`: {e}", path.display())))?;
         // A line cut short by an interrupted run, or missing an arm, is simply run again.
         match serde_json::from_str::<SequenceRecord>(&line) {
-            Ok(r) if header.runs.iter().all(|name| r.runs.contains_key(name)) => records.push(r),
+            Ok(r) if found.runs.iter().all(|name| r.runs.contains_key(name)) => records.push(r),
             _ if line.trim().is_empty() => {}
             _ => eprintln!("{}: line {} is incomplete; that sequence runs again", path.display(), i + 2),
         }
     }
-    Ok(records)
+    Ok(Some((found, records)))
+}
+
+/// The fields in which two headers differ, each with its two values: what a refused merge names.
+pub fn differences(found: &Header, wanted: &Header) -> Vec<(String, String, String)> {
+    let (serde_json::Value::Object(a), serde_json::Value::Object(b)) =
+        (serde_json::to_value(found).expect("json"), serde_json::to_value(wanted).expect("json"))
+    else {
+        unreachable!("a header is a JSON object")
+    };
+    let mut keys: Vec<&String> = a.keys().chain(b.keys()).collect();
+    keys.sort();
+    keys.dedup();
+    let shown = |v: Option<&serde_json::Value>| v.map_or("absent".to_string(), |v| v.to_string());
+    keys.into_iter()
+        .filter(|k| a.get(*k) != b.get(*k))
+        .map(|k| (k.clone(), shown(a.get(k)), shown(b.get(k))))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use courtesy_core::run::experiment::ArmRecord;
+
+    #[test]
+    fn a_record_read_back_holds_the_very_doubles_written() {
+        // 18.3 + 7.1 + 11.7 + 4.1 in doubles: serde_json's default parser reads its shortest
+        // text back as 41.2, one ulp off, and a merged report would then differ from the run's.
+        let total = [18.3, 7.1, 11.7, 4.1].iter().sum::<f64>();
+        assert_ne!(total, 41.2);
+        let arm = ArmRecord {
+            total_cost: total,
+            help_calls: 0,
+            failed: 0,
+            unsolvable: 0,
+            zero_cost: 0,
+            step_costs: vec![total],
+            step_ms: vec![0.1],
+            step_phases: Vec::new(),
+            helper_cost: 0.0,
+        };
+        let record = SequenceRecord { seed: 7, runs: [("courteous".to_string(), arm)].into() };
+        let back: SequenceRecord = serde_json::from_str(&serde_json::to_string(&record).unwrap()).unwrap();
+        assert_eq!(back.runs["courteous"].total_cost.to_bits(), total.to_bits());
+        assert_eq!(back, record);
+    }
 }

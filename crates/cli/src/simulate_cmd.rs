@@ -47,6 +47,31 @@ pub struct SimulateArgs {
     /// (with --sequences > 1: the summary and every sequence's result).
     #[arg(long)]
     pub json: bool,
+    /// Also write the run's figures for Downward Lab's parsers to this file: coverage (1 when
+    /// every task was planned), tasks, failed_tasks, total_cost, help_calls, planner_time and
+    /// total_time (seconds), summed over the sequences, and error (`success`).
+    #[arg(long, conflicts_with = "scenario")]
+    pub properties: Option<std::path::PathBuf>,
+}
+
+/// Lab's attributes of the sequences `results`, run in `total_time` seconds.
+fn properties(
+    args: &SimulateArgs,
+    results: &[courtesy_core::SequenceResult],
+    total_time: f64,
+) -> serde_json::Value {
+    let steps = || results.iter().flat_map(|r| &r.steps);
+    let failed = steps().filter(|s| s.failed).count();
+    let total_cost: f64 = results.iter().map(|r| r.total_cost).sum();
+    serde_json::json!({
+        "command": "simulate", "world": args.world.map(|w| w.name()), "seed": args.seed,
+        "policy": args.policy, "estimator": args.estimator.unwrap_or(EstimatorKind::Oracle),
+        "sequences": results.len(), "coverage": i32::from(failed == 0), "error": "success",
+        "tasks": steps().count(), "failed_tasks": failed, "total_cost": total_cost,
+        "mean_total_cost": total_cost / results.len().max(1) as f64,
+        "help_calls": results.iter().map(|r| r.help_calls).sum::<usize>(),
+        "planner_time": steps().map(|s| s.planner_ms).sum::<f64>() / 1e3, "total_time": total_time,
+    })
 }
 
 /// Runs `simulate`.
@@ -61,12 +86,20 @@ pub fn run(args: &SimulateArgs) -> Result<(String, i32), Failure> {
     let world = World::generate(kind, args.seed);
     let robots = if args.robots.is_empty() { world.robot_ids() } else { args.robots.clone() };
     crate::bench_cmd::check_robots(&world, &robots)?;
+    if let Some(path) = &args.properties {
+        crate::load::check_output("--properties", path)?;
+    }
     if args.sequences > 1 {
         return summary(args, kind, &robots);
     }
+    let clock = std::time::Instant::now();
     let mut policy = policy_for(args, &world)?;
     let result = simulate(&world, &robots, args.tasks_per_robot, policy.as_mut(), args.seed)
         .map_err(|e| Failure::input(e.to_string()))?;
+    if let Some(path) = &args.properties {
+        let value = properties(args, std::slice::from_ref(&result), clock.elapsed().as_secs_f64());
+        crate::properties::write(path, &value)?;
+    }
     if args.json {
         return Ok((serde_json::to_string_pretty(&result).expect("json") + "\n", 0));
     }
@@ -187,6 +220,9 @@ fn summary(args: &SimulateArgs, kind: WorldKind, robots: &[String]) -> Result<(S
     }
     eprintln!();
     let wall = clock.elapsed().as_secs_f64();
+    if let Some(path) = &args.properties {
+        crate::properties::write(path, &properties(args, &results, wall))?;
+    }
     let n = results.len() as f64;
     let tasks: usize = results.iter().map(|r| r.steps.len()).sum();
     let planner_ms: f64 = results.iter().flat_map(|r| &r.steps).map(|s| s.planner_ms).sum();
