@@ -50,9 +50,9 @@ courtesy=$(realpath -e "$1" 2>/dev/null) || fail "no courtesy binary at $1"
 command -v "$python" >/dev/null || fail "no Python at $python"
 "$python" -c 'import lab' 2>/dev/null || fail "$python cannot import lab (pip install lab)"
 
-echo "== courtesy: $courtesy"
-echo "== python:   $python ($("$python" -c 'import lab; print("lab", lab.__version__)'))"
-echo "== tmp:      $tmp"
+echo "[lab-test] courtesy: $courtesy"
+echo "[lab-test] python:   $python ($("$python" -c 'import lab; print("lab", lab.__version__)'))"
+echo "[lab-test] tmp:      $tmp"
 help=$(timeout 60 "$courtesy" bench --help) || fail "\`courtesy bench --help\` failed"
 for flag in --shard --properties --merge; do
     grep -q -- "$flag" <<<"$help" || fail "\`courtesy bench\` has no $flag"
@@ -71,7 +71,7 @@ export COURTESY_LAB_TIME_LIMIT=300
 export COURTESY_LAB_MEMORY_LIMIT=4096
 unset COURTESY_LAB_BENCH_ARGS
 
-echo "== experiment: rows \"$COURTESY_LAB_ROWS\", estimator $COURTESY_LAB_ESTIMATORS," \
+echo "[lab-test] experiment: rows \"$COURTESY_LAB_ROWS\", estimator $COURTESY_LAB_ESTIMATORS," \
     "$COURTESY_LAB_SEQUENCES sequences in $COURTESY_LAB_SHARDS shards," \
     "$COURTESY_LAB_TASKS_PER_ROBOT tasks per robot"
 echo "\$ $python experiments/lab/table2.py --all   (log: $tmp/lab.log)"
@@ -88,7 +88,7 @@ if [ $status -ne 0 ]; then
     [ -f "$tmp/exp-eval/properties" ] || fail "$experiment_error, and fetched nothing"
 fi
 
-echo "== checks of $tmp/exp-eval/properties and the merged shards"
+echo "[lab-test] checks of $tmp/exp-eval/properties and the merged shards"
 "$python" - "$courtesy" "$tmp" <<'PY' || fail "see the lines above"
 import glob
 import json
