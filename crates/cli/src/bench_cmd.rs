@@ -100,7 +100,7 @@ pub struct BenchArgs {
     /// Run only shard K of N of the sequences (K from 1): those whose seed minus `--seed` is
     /// K-1 modulo N, into `<out>/<world>-<row>.shard-K-of-N.jsonl` (resumed like an unsharded
     /// run). Join the shards with `--merge`.
-    #[arg(long, value_parser = parse_shard, conflicts_with = "merge")]
+    #[arg(long, conflicts_with = "merge")]
     pub shard: Option<Shard>,
     /// Run nothing: join the shard files of these settings found in these folders into the
     /// report, CSV, JSON, plots and results file an unsharded run writes to `--out`. A shard
@@ -113,10 +113,6 @@ pub struct BenchArgs {
     /// sequences' summed and mean costs, help calls and failed tasks.
     #[arg(long)]
     pub properties: Option<PathBuf>,
-}
-
-fn parse_shard(s: &str) -> Result<Shard, String> {
-    s.parse()
 }
 
 /// An arm's colour in the plots.
@@ -372,8 +368,9 @@ fn merge_setting(
 ) -> Result<Vec<SequenceRecord>, Failure> {
     let stem = results_stem(args, setting);
     let seeds = args.seed..seed_end(args.seed, sequences)?;
-    let records = crate::merge::merged_records(&args.merge, &stem, &header(args, setting), seeds)?;
-    let file = ResultsFile::open(&args.out.join(format!("{stem}.jsonl")), &header(args, setting), true)?;
+    let header = header(args, setting);
+    let records = crate::merge::merged_records(&args.merge, &stem, &header, seeds)?;
+    let file = ResultsFile::open(&args.out.join(format!("{stem}.jsonl")), &header, true)?;
     for r in &records {
         file.append(r)?;
     }

@@ -53,17 +53,13 @@ pub struct DatagenArgs {
     /// Make only shard K of N of the chunks (K from 1): those whose number is K-1 modulo N,
     /// into `<out>.parts/`, without joining them. Join with `--merge`, or by running the same
     /// command without `--shard` where every shard wrote into one `<out>.parts/`.
-    #[arg(long, value_parser = parse_shard, conflicts_with = "merge")]
+    #[arg(long, conflicts_with = "merge")]
     pub shard: Option<Shard>,
     /// Make nothing: join the chunks that shards of this same command left in these `.parts`
     /// folders into `--out`, exactly the file an unsharded run writes. A folder of other
     /// settings, a missing chunk or one found twice is refused, by name.
     #[arg(long, num_args = 1.., value_name = "PARTS_DIR")]
     pub merge: Vec<PathBuf>,
-}
-
-fn parse_shard(s: &str) -> Result<Shard, String> {
-    s.parse()
 }
 
 fn input(e: impl std::fmt::Display) -> Failure {

@@ -77,11 +77,18 @@ pub fn merged_records(
     Ok(records)
 }
 
-/// The shard files of `stem` in `dirs`, in a stable order.
+/// The shard files of `stem` in `dirs`, in a stable order. A folder named twice (`--merge s1
+/// s1`, or `s1` and `./s1`) is read once: it is one folder, not two copies of its shards.
 fn shard_files(dirs: &[PathBuf], stem: &str) -> Result<Vec<PathBuf>, Failure> {
     let prefix = format!("{stem}.shard-");
+    let mut seen = Vec::new();
     let mut found = Vec::new();
     for dir in dirs {
+        let same = std::fs::canonicalize(dir).unwrap_or_else(|_| dir.clone());
+        if seen.contains(&same) {
+            continue;
+        }
+        seen.push(same);
         let entries = std::fs::read_dir(dir).map_err(|e| {
             Failure::input(format!("--merge `{}`: cannot read the folder: {e}", dir.display()))
         })?;
@@ -93,9 +100,7 @@ fn shard_files(dirs: &[PathBuf], stem: &str) -> Result<Vec<PathBuf>, Failure> {
             }
         }
     }
-    // A folder named twice (`--merge s1 s1`, or `s1` and `./s1`) is one folder, not two copies.
-    found.sort_by_key(|p| std::fs::canonicalize(p).unwrap_or_else(|_| p.clone()));
-    found.dedup_by_key(|p| std::fs::canonicalize(&*p).unwrap_or_else(|_| p.clone()));
+    found.sort();
     Ok(found)
 }
 

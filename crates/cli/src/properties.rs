@@ -54,6 +54,17 @@ pub struct ArmTotals {
     pub planner_time: f64,
 }
 
+impl ArmTotals {
+    /// Adds `other`'s sums to these.
+    fn add(&mut self, other: &ArmTotals) {
+        self.total_cost += other.total_cost;
+        self.help_calls += other.help_calls;
+        self.failed_tasks += other.failed_tasks;
+        self.tasks += other.tasks;
+        self.planner_time += other.planner_time;
+    }
+}
+
 impl RowTotals {
     /// The sums of `records`, the sequences of `setting`.
     pub fn of(setting: &Setting, records: &[SequenceRecord]) -> RowTotals {
@@ -114,13 +125,7 @@ pub fn bench(
             put(key("tasks"), json!(t.tasks));
             put(key("planner_time"), json!(t.planner_time));
             match overall.iter_mut().find(|(name, _)| name == arm) {
-                Some((_, sum)) => {
-                    sum.total_cost += t.total_cost;
-                    sum.help_calls += t.help_calls;
-                    sum.failed_tasks += t.failed_tasks;
-                    sum.tasks += t.tasks;
-                    sum.planner_time += t.planner_time;
-                }
+                Some((_, sum)) => sum.add(t),
                 None => overall.push((arm.clone(), *t)),
             }
         }

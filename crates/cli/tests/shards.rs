@@ -88,8 +88,10 @@ fn three_shards_merge_into_the_report_of_the_whole_run() {
         // Shard 1 holds seeds 0 and 3, shards 2 and 3 one seed each: a header and its records.
         assert_eq!(records(&file).len(), 1 + if k == 1 { 2 } else { 1 }, "{}", file.display());
     }
+    // A folder named twice, once by another path, is one folder, not a doubled shard.
+    let again = format!("{}/../s1", path("s3"));
     let (code, stdout, stderr) =
-        bench(&["--merge", &path("s2"), &path("s1"), &path("s3"), "--out", &path("merged")]);
+        bench(&["--merge", &path("s2"), &path("s1"), &path("s3"), &again, "--out", &path("merged")]);
     assert_eq!(code, 0, "{stderr}");
     assert!(stdout.contains("4 sequences per row, seeds 0..4"), "{stdout}");
     let (whole, merged) = (dir.join("whole"), dir.join("merged"));
