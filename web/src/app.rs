@@ -139,13 +139,17 @@ impl Component for App {
     }
 
     fn update(&mut self, ctx: &Context<Self>, msg: Self::Message) -> bool {
-        let loaded = matches!(msg, Msg::Engine(Response::Loaded { .. }));
+        // For the end-to-end test: interactive once the worker has the world (the page is
+        // usable; a lesson's steps are still being planned), and when those are planned too.
+        // The first mark of each name is the page's.
+        let mark = match &msg {
+            Msg::Engine(Response::Started { .. }) => Some("courtesy-interactive"),
+            Msg::Engine(Response::Loaded { .. }) => Some("courtesy-loaded"),
+            _ => None,
+        };
         let effects = self.model.update(msg);
-        if loaded {
-            // For the end-to-end test's time-to-interactive: the first mark is the page's.
-            if let Some(p) = web_sys::window().and_then(|w| w.performance()) {
-                let _ = p.mark("courtesy-interactive");
-            }
+        if let (Some(name), Some(p)) = (mark, web_sys::window().and_then(|w| w.performance())) {
+            let _ = p.mark(name);
         }
         self.apply(ctx.link(), effects);
         true

@@ -44,6 +44,12 @@ pub enum Request {
 /// What the engine answers.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum Response {
+    /// The scenario's world is loaded and its session ready; its `steps` tasks are replayed
+    /// next (the page is usable from here on: planning goes on in the worker).
+    Started {
+        /// Tasks to replay.
+        steps: usize,
+    },
     /// A session is ready, with `steps` tasks replayed.
     Loaded {
         /// Tasks replayed.
@@ -167,6 +173,7 @@ impl Engine {
                 )
                 .map_err(text)?;
                 self.session = Some(session);
+                out(Response::Started { steps: scenario.tasks.len() });
                 for task in &scenario.tasks {
                     self.step(task, out)?;
                 }
@@ -236,7 +243,7 @@ mod tests {
         let scenario =
             Scenario { estimator: EstimatorKind::Oracle, ..Scenario::new(WorldKind::Restaurant, 4) };
         let got = run(&mut e, Request::Load { scenario: scenario.clone() });
-        assert_eq!(got, vec![Response::Loaded { steps: 0 }]);
+        assert_eq!(got, vec![Response::Started { steps: 0 }, Response::Loaded { steps: 0 }]);
         let task = Task { robot: "cook".into(), id: "make-oats".into(), args: vec![] };
         let got = run(&mut e, Request::Step { task });
         assert_eq!(got.len(), 4);
@@ -293,7 +300,7 @@ mod tests {
             .map(|r| (r.to_string(), shipped_model(WorldKind::Home, r).unwrap().to_vec()))
             .into();
         e.provide_models(WorldKind::Home, Ok(fetched));
-        assert_eq!(run(&mut e, load), vec![Response::Loaded { steps: 0 }]);
+        assert_eq!(run(&mut e, load), vec![Response::Started { steps: 0 }, Response::Loaded { steps: 0 }]);
         let task = Task { robot: "kitchen".into(), id: "clear-counter".into(), args: vec![] };
         let got = run(&mut e, Request::Step { task });
         assert!(matches!(got.last(), Some(Response::Stepped { .. })), "{got:?}");

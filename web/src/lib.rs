@@ -4,9 +4,12 @@
 //! The page is a Yew component ([`app`]) over a pure [`model`]; planning runs in a web worker
 //! ([`worker`]) through the [`engine`], the same `courtesy-core` the CLI runs. The model and the
 //! engine know nothing of the DOM, so they are tested natively; the component is tested in the
-//! browser with `wasm-bindgen-test`.
+//! browser with `wasm-bindgen-test`. The page opens on the first of its [`lessons`]: curated
+//! scenarios, one per behaviour of the paper, each checking the difference it narrates.
 
 pub mod engine;
+pub mod labels;
+pub mod lessons;
 pub mod model;
 pub mod scene;
 

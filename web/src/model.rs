@@ -3,6 +3,7 @@
 //! engine, a new URL, a file to download. Nothing here touches the DOM, so it is tested natively.
 
 use crate::engine::{Request, Response};
+use crate::lessons::{lesson_of, Lesson, Outcome, LESSONS};
 use courtesy_core::cost::tenths;
 use courtesy_core::run::session::StepView;
 use courtesy_core::world::edit::{self, Edit};
@@ -168,6 +169,8 @@ pub enum Msg {
     Engine(Response),
     /// Close the notice.
     Dismiss,
+    /// Open a lesson (an index into [`LESSONS`]).
+    OpenLesson(usize),
 }
 
 /// Something the page must do outside the model.
@@ -196,11 +199,11 @@ pub const MAX_RUN: usize = 100;
 pub const KEY_STEP: f64 = 0.1;
 
 impl Model {
-    /// The model for a URL fragment (empty: the default restaurant). A fragment that does not
-    /// read is explained and the default used.
+    /// The model for a URL fragment (empty: the first lesson). A fragment that does not read is
+    /// explained and the default used.
     pub fn from_fragment(fragment: &str) -> (Model, Vec<Effect>) {
         let fragment = fragment.trim_start_matches('#');
-        let default = Scenario::new(WorldKind::Restaurant, 1);
+        let default = LESSONS[0].scenario();
         let (scenario, notice) = if fragment.is_empty() {
             (default, None)
         } else {
@@ -274,6 +277,20 @@ impl Model {
         let mut facts: Vec<String> = self.world.init.iter().map(|f| f.to_string()).collect();
         facts.extend(self.scenario.robots.iter().map(|r| format!("(present {r})")));
         facts
+    }
+
+    /// The lesson the scenario shows, and what its claim came to once its steps are planned.
+    pub fn lesson(&self) -> Option<(usize, &'static Lesson, Option<Outcome>)> {
+        let i = lesson_of(&self.scenario)?;
+        let lesson = &LESSONS[i];
+        // Replayed steps arrive one by one; judge them only once the page is idle.
+        let outcome = if self.busy.is_some() { None } else { lesson.outcome(&self.world, &self.steps) };
+        Some((i, lesson, outcome))
+    }
+
+    /// The objects the lesson shown highlights (none outside a lesson).
+    pub fn lesson_focus(&self) -> Vec<String> {
+        self.lesson().and_then(|(_, _, o)| o).map(|o| o.focus).unwrap_or_default()
     }
 
     /// The tasks the next step can be: the chosen robot's responsibilities.
@@ -489,6 +506,10 @@ impl Model {
                 self.notice = None;
                 Vec::new()
             }
+            Msg::OpenLesson(i) => match LESSONS.get(i) {
+                Some(lesson) => self.replace(lesson.scenario()),
+                None => self.error(format!("There is no lesson {}: there are {}", i + 1, LESSONS.len())),
+            },
         }
     }
 
@@ -683,7 +704,7 @@ impl Model {
                 }
                 effects
             }
-            Response::Undone { .. } => Vec::new(),
+            Response::Undone { .. } | Response::Started { .. } => Vec::new(),
             Response::Checked { scenario, unsolvable } => {
                 let mut base = self.scenario.clone();
                 base.tasks.clear();
@@ -736,12 +757,12 @@ fn round_cm(v: f64) -> f64 {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::engine::Engine;
 
     /// Runs effects against a real engine until it is quiet, as the page does.
-    fn settle(model: &mut Model, engine: &mut Engine, effects: Vec<Effect>) -> Vec<Effect> {
+    pub(crate) fn settle(model: &mut Model, engine: &mut Engine, effects: Vec<Effect>) -> Vec<Effect> {
         let mut pending = effects;
         let mut rest = Vec::new();
         while !pending.is_empty() {
@@ -763,7 +784,7 @@ mod tests {
         rest
     }
 
-    fn start(fragment: &str) -> (Model, Engine) {
+    pub(crate) fn start(fragment: &str) -> (Model, Engine) {
         let (mut m, effects) = Model::from_fragment(fragment);
         let mut e = Engine::default();
         settle(&mut m, &mut e, effects);
@@ -893,7 +914,28 @@ mod tests {
     fn a_bad_link_is_explained_and_the_default_loaded() {
         let (m, _) = start("w=restaurant&s=3&e=rmf:stove");
         assert!(matches!(&m.notice, Some(Notice::Error(t)) if t.contains("need `stove`")), "{:?}", m.notice);
-        assert_eq!(m.scenario, Scenario::new(WorldKind::Restaurant, 1));
+        assert_eq!(m.scenario, LESSONS[0].scenario());
+    }
+
+    #[test]
+    fn the_page_opens_on_the_first_lesson_and_the_menu_opens_the_others() {
+        let (mut m, mut e) = start("");
+        assert_eq!(m.scenario, LESSONS[0].scenario());
+        assert_eq!(m.steps.len(), LESSONS[0].steps());
+        let (i, _, outcome) = m.lesson().expect("a lesson");
+        assert_eq!(i, 0);
+        assert!(outcome.is_some_and(|o| o.holds));
+        let effects = m.update(Msg::OpenLesson(3));
+        assert!(matches!(&effects[0], Effect::SetUrl(u) if u == LESSONS[3].fragment), "{effects:?}");
+        assert!(m.lesson().is_some_and(|(_, _, o)| o.is_none()), "judged before its steps are planned");
+        settle(&mut m, &mut e, effects);
+        assert_eq!(m.lesson().map(|(i, _, _)| i), Some(3));
+        assert_eq!(m.scenario.kind, WorldKind::Home);
+        m.update(Msg::OpenLesson(LESSONS.len()));
+        assert!(matches!(&m.notice, Some(Notice::Error(t)) if t.contains("no lesson")), "{:?}", m.notice);
+        let effects = m.update(Msg::SetSeed("9".into()));
+        settle(&mut m, &mut e, effects);
+        assert!(m.lesson().is_none(), "another world is no lesson");
     }
 
     #[test]

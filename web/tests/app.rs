@@ -6,6 +6,7 @@
 
 use courtesy_core::{EstimatorKind, PolicyKind, SamplingOptions, Scenario, Session, Task, WorldKind};
 use courtesy_web::app::{App, AppProps, EngineKind};
+use courtesy_web::lessons::LESSONS;
 use gloo_timers::future::TimeoutFuture;
 use wasm_bindgen::JsCast;
 use wasm_bindgen_test::*;
@@ -95,13 +96,40 @@ async fn settle_render() {
 }
 
 #[wasm_bindgen_test]
-async fn the_default_restaurant_is_drawn_with_three_policies() {
-    let host = mount("").await;
+async fn the_restaurant_is_drawn_with_three_policies() {
+    let host = mount("w=restaurant&s=1").await;
     let fixtures = host.query_selector_all("#map [data-fixture]").unwrap().length();
     assert!(fixtures >= 8, "{fixtures} fixtures drawn");
     assert_eq!(host.query_selector_all("#map [data-robot]").unwrap().length(), 3);
     assert_eq!(host.query_selector_all(".policy").unwrap().length(), 3);
     assert!(scenario_text(&host).starts_with("w=restaurant&s=1&r=cook.server.cleaner"));
+    assert_eq!(find(&host, "#lesson").get_attribute("data-lesson").as_deref(), Some(""), "no lesson");
+}
+
+/// The lesson shown holds what it narrates, and the map highlights what moved apart.
+fn lesson_shown_holds(host: &Element, id: &str) {
+    let panel = find(host, "#lesson");
+    assert_eq!(panel.get_attribute("data-lesson").as_deref(), Some(id));
+    assert_eq!(panel.get_attribute("data-holds").as_deref(), Some("true"), "{}", text(host, "#lesson"));
+    assert!(host.query_selector("#map .object.lesson-focus").unwrap().is_some(), "nothing highlighted");
+}
+
+#[wasm_bindgen_test]
+async fn the_page_opens_on_the_first_lesson_and_the_menu_opens_the_others() {
+    let host = mount("").await;
+    assert_eq!(scenario_text(&host), LESSONS[0].fragment);
+    assert_eq!(root(&host).get_attribute("data-steps").as_deref(), Some("1"));
+    lesson_shown_holds(&host, LESSONS[0].id);
+    let home = LESSONS.iter().position(|l| l.fragment.starts_with("w=home")).unwrap();
+    set_select(&host, "#lessons", &home.to_string());
+    settle_render().await;
+    idle(&host, Some(LESSONS[home].steps())).await;
+    assert_eq!(scenario_text(&host), LESSONS[home].fragment);
+    lesson_shown_holds(&host, LESSONS[home].id);
+    click(&host, "#next-lesson");
+    settle_render().await;
+    idle(&host, Some(LESSONS[home + 1].steps())).await;
+    lesson_shown_holds(&host, LESSONS[home + 1].id);
 }
 
 #[wasm_bindgen_test]
@@ -124,6 +152,22 @@ async fn a_fixture_moves_by_keyboard_and_a_bad_edit_is_explained() {
     // The app goes on: the stove is still there and the link has one edit.
     assert!(host.query_selector("[data-fixture=\"stove\"]").unwrap().is_some());
     assert_eq!(scenario_text(&host).matches("mvf:").count(), 1);
+}
+
+#[wasm_bindgen_test]
+async fn a_selected_robot_shows_what_it_reaches() {
+    let host = mount("w=restaurant&s=2").await;
+    assert_eq!(host.query_selector_all("#map rect.reach").unwrap().length(), 0);
+    mouse(&host, "[data-robot=\"cleaner\"]", "mousedown");
+    mouse(&host, "#map", "mouseup");
+    settle_render().await;
+    let world = Scenario::new(WorldKind::Restaurant, 2).world().unwrap();
+    let reach = &world.robot("cleaner").unwrap().reach;
+    assert_eq!(host.query_selector_all("#map rect.reach").unwrap().length() as usize, reach.len());
+    for f in reach {
+        assert!(host.query_selector(&format!("[data-fixture=\"{f}\"] rect.reach")).unwrap().is_some(), "{f}");
+    }
+    assert!(text(&host, "#selection .reach").contains(&reach.join(", ")));
 }
 
 #[wasm_bindgen_test]

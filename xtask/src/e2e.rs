@@ -68,6 +68,36 @@ const COSTS: &str = "return [...document.querySelectorAll('.policy')].map(p => (
     total: Number(p.querySelector('.total span').dataset.cost), \
     steps: [...p.querySelectorAll('li.step')].map(l => [Number(l.dataset.step), Number(l.dataset.cost)]) }));";
 
+/// The page's controls (what the keyboard reaches) that have no accessible name: no text, no
+/// `aria-label`, no `<label>` around or for them.
+const UNNAMED: &str = "return [...document.querySelectorAll('button, select, input, textarea, [tabindex]')] \
+    .filter(e => !((e.getAttribute('aria-label') || '').trim() || (e.tagName === 'BUTTON' && e.textContent.trim()) \
+      || e.closest('label') || (e.id && document.querySelector(`label[for=\"${e.id}\"]`)) \
+      || (e.tagName === 'TR' && e.textContent.trim()) || (e.title || '').trim())) \
+    .slice(0, 8).map(e => e.outerHTML.slice(0, 80));";
+
+/// The map's labels (fixtures' names, objects, robots, rooms' names) that overlap another or
+/// cross a wall (lie in no room whole), by their boxes as Chromium drew them.
+const LABELS: &str = "const rooms = [...document.querySelectorAll('#map .room rect')].map(r => r.getBoundingClientRect()); \
+    const labels = [...document.querySelectorAll('#map text.label, #map text.room-name')] \
+      .map(t => ({ t: t.textContent.trim(), r: t.getBoundingClientRect() })); \
+    const inside = (a, b) => a.left >= b.left - 0.5 && a.right <= b.right + 0.5 && a.top >= b.top - 0.5 && a.bottom <= b.bottom + 0.5; \
+    const apart = (a, b) => Math.min(a.right, b.right) - Math.max(a.left, b.left) <= 0.5 || Math.min(a.bottom, b.bottom) - Math.max(a.top, b.top) <= 0.5; \
+    const overlapping = []; \
+    for (let i = 0; i < labels.length; i++) for (let j = i + 1; j < labels.length; j++) \
+      if (!apart(labels[i].r, labels[j].r)) overlapping.push(labels[i].t + ' / ' + labels[j].t); \
+    return { labels: labels.length, crossing: labels.filter(l => !rooms.some(r => inside(l.r, r))).map(l => l.t), overlapping };";
+
+/// Checks that no label on the map overlaps another or crosses a wall; returns how many there are.
+fn labels_clear(b: &Browser, what: &str) -> Result<u64, String> {
+    let v = b.eval(LABELS, json!([]))?;
+    check(
+        v["crossing"] == json!([]) && v["overlapping"] == json!([]),
+        format!("{what}: labels crossing a wall {}, overlapping {}", v["crossing"], v["overlapping"]),
+    )?;
+    Ok(v["labels"].as_u64().unwrap_or(0))
+}
+
 fn hash(b: &Browser) -> Result<String, String> {
     Ok(b.eval("return decodeURIComponent(location.hash.slice(1));", json!([]))?
         .as_str()
@@ -255,7 +285,7 @@ pub fn run(cli: &Cli, dist: &Path, shots: &Path) -> Result<(), String> {
 }
 
 fn scenario(cli: &Cli, b: &Browser, base: &str, shots: &Path) -> Result<Value, String> {
-    // Load: the default restaurant with all three robots.
+    // Load: the first lesson (a restaurant with the cook and the server, its step replayed).
     let clock = Instant::now();
     b.goto(base)?;
     wait_ready(b)?;
@@ -265,7 +295,18 @@ fn scenario(cli: &Cli, b: &Browser, base: &str, shots: &Path) -> Result<Value, S
         json!([]),
     )?;
     let interactive_ms = interactive.as_f64().ok_or("the page never marked itself interactive")?;
-    eprintln!("e2e: interactive after {interactive_ms:.0} ms (seen by the driver after {seen_ms:.0} ms)");
+    let loaded = b.eval(
+        "const m = performance.getEntriesByName('courtesy-loaded')[0]; return m ? m.startTime : null;",
+        json!([]),
+    )?;
+    let loaded_ms = loaded.as_f64().ok_or("the page never marked its first lesson planned")?;
+    eprintln!("e2e: interactive after {interactive_ms:.0} ms, the first lesson planned after {loaded_ms:.0} ms (seen by the driver after {seen_ms:.0} ms)");
+    let lessons = lessons(cli, b)?;
+
+    // The default restaurant with all three robots, where the user builds a kitchen.
+    b.goto(&format!("{base}#w=restaurant&s=1"))?;
+    b.eval("location.reload(); return true;", json!([]))?;
+    wait_ready(b)?;
     let fixtures = b.eval("return document.querySelectorAll('#map [data-fixture]').length;", json!([]))?;
     check(fixtures.as_u64().unwrap_or(0) >= 8, format!("the map shows {fixtures} fixtures"))?;
 
@@ -342,6 +383,12 @@ fn scenario(cli: &Cli, b: &Browser, base: &str, shots: &Path) -> Result<Value, S
         check((t - sum).abs() < 0.051, format!("policy {p}: total shown {t}, CLI {sum:.1}"))?;
     }
     save(shots, "screenshot.png", b.screenshot()?)?;
+    let labels = labels_clear(b, "the restaurant after five steps")?;
+    for p in ["myopic", "selfish"] {
+        b.click(&format!("#view-{p}"))?;
+        labels_clear(b, &format!("{p}'s world after five steps"))?;
+    }
+    b.click("#view-courteous")?;
 
     // "Why this plan": hovering a candidate shows its terminal state on the map.
     let rows = b.eval("return document.querySelectorAll('#why tr[data-candidate]').length;", json!([]))?;
@@ -370,9 +417,13 @@ fn scenario(cli: &Cli, b: &Browser, base: &str, shots: &Path) -> Result<Value, S
     b.eval("location.reload(); return true;", json!([]))?;
     wait_ready(b)?;
     wait_text(b, "#notice", "not loaded")?;
+    let first_lesson = lessons.first().and_then(|l| l["scenario"].as_str()).unwrap_or_default().to_string();
+    check(hash(b)? == first_lesson, format!("the default is not the first lesson: #{}", hash(b)?))?;
 
     // The estimator: learned by default; the exact oracle is a switch, and the link says so.
-    b.click("#notice .dismiss")?;
+    b.goto(&format!("{base}#w=restaurant&s=1"))?;
+    b.eval("location.reload(); return true;", json!([]))?;
+    wait_ready(b)?;
     check(!hash(b)?.contains("est="), "the default link names an estimator")?;
     b.eval(SET_VALUE, json!(["#estimator", "oracle"]))?;
     wait_link(b, "the oracle in the link", "location.hash.endsWith('&est=oracle')")?;
@@ -413,18 +464,108 @@ fn scenario(cli: &Cli, b: &Browser, base: &str, shots: &Path) -> Result<Value, S
         median(&wasm_courteous), max(&wasm_courteous), median(native_courteous), median(&wasm_step), max(&wasm_step)
     );
 
+    let widths = widths(b, base, shots)?;
+
     Ok(json!({
+        "widths": widths,
+        "labels_after_five_steps": labels,
         "timed_scenario": timed_link,
         "courteous_ms_chromium": wasm_courteous,
         "courteous_ms_native": native_courteous,
         "step_ms_chromium": wasm_step,
         "chromium_over_native_courteous_time": ratio,
         "interactive_ms": interactive_ms,
+        "first_lesson_planned_ms": loaded_ms,
+        "lessons": lessons,
         "driver_saw_ready_ms": seen_ms,
         "steps": timings.iter().map(|(s, c)| json!({ "step_ms": s, "courteous_ms": c })).collect::<Vec<_>>(),
         "scenario": link,
         "totals": totals,
     }))
+}
+
+/// The Lessons menu: the page opens on the first lesson; each lesson, chosen from the menu,
+/// steps to its moment and says that what it narrates happened (the page judges it in wasm),
+/// with its costs the CLI's for the same link. Returns what each showed.
+fn lessons(cli: &Cli, b: &Browser) -> Result<Vec<Value>, String> {
+    let count = b.eval(
+        "return document.querySelectorAll('#lessons option[value]:not([value=\"\"])').length;",
+        json!([]),
+    )?;
+    let count = count.as_u64().unwrap_or(0);
+    check(count >= 5, format!("the Lessons menu offers {count} lessons"))?;
+    let shown = "const l = document.getElementById('lesson'); const o = l && l.querySelector('.outcome'); \
+        return l ? { id: l.dataset.lesson, holds: l.dataset.holds, text: o ? o.textContent : '', \
+        focus: document.querySelectorAll('#map .object.lesson-focus').length, \
+        steps: Number(document.querySelector('.courtesy').dataset.steps) } : null;";
+    let first = b.eval(shown, json!([]))?;
+    check(first["steps"].as_u64() == Some(1), format!("the page did not open on a lesson's step: {first}"))?;
+    let mut out = Vec::new();
+    for i in 0..count {
+        if i > 0 {
+            let before = hash(b)?;
+            b.eval(SET_VALUE, json!(["#lessons", i.to_string()]))?;
+            let before = serde_json::to_string(&before).expect("a string");
+            let script = format!("return (() => {{ {READY} }})() && decodeURIComponent(location.hash.slice(1)) !== {before} && \
+                document.getElementById('lesson').dataset.holds !== '';");
+            b.wait_for(&format!("lesson {}", i + 1), &script, STEP_TIMEOUT)?;
+        }
+        let v = b.eval(shown, json!([]))?;
+        let link = hash(b)?;
+        check(
+            v["holds"] == json!("true"),
+            format!("lesson {} ({}) did not show what it narrates: {}", i + 1, v["id"], v["text"]),
+        )?;
+        check(
+            v["focus"].as_u64().unwrap_or(0) >= 1,
+            format!("lesson {}: nothing highlighted on the map", i + 1),
+        )?;
+        let (page, _) = page_costs(b)?;
+        same_costs(&page, &cli_costs(cli, &link)?)?;
+        let labels = labels_clear(b, &format!("lesson {}", i + 1))?;
+        eprintln!(
+            "e2e: lesson {} ({}) holds: {}; its map's {labels} labels are clear",
+            i + 1,
+            v["id"],
+            v["text"]
+        );
+        out.push(json!({ "lesson": v["id"], "scenario": link, "steps": v["steps"] }));
+    }
+    Ok(out)
+}
+
+/// From a laptop's width down to a phone's, the first lesson's page never scrolls sideways:
+/// what is wider than the window (a table) scrolls inside its own panel. Returns the widths
+/// checked with the page's width at each.
+fn widths(b: &Browser, base: &str, shots: &Path) -> Result<Vec<Value>, String> {
+    let mut out = Vec::new();
+    for width in [1024, 760, 420] {
+        b.resize(width, 900)?;
+        b.goto(base)?;
+        b.eval("location.reload(); return true;", json!([]))?;
+        wait_ready(b)?;
+        let v = b.eval(
+            "return { inner: window.innerWidth, page: document.documentElement.scrollWidth, \
+             wide: [...document.querySelectorAll('body *')].filter(e => e.getBoundingClientRect().right > window.innerWidth + 1 \
+               && !e.closest('.scrolls')).slice(0, 5).map(e => e.tagName + (e.id ? '#' + e.id : '') + '.' + e.className) };",
+            json!([]),
+        )?;
+        let (inner, page) = (v["inner"].as_f64().unwrap_or(0.0), v["page"].as_f64().unwrap_or(f64::INFINITY));
+        check(
+            page <= inner + 1.0,
+            format!(
+                "at {width} px the page is {page} px wide (window {inner} px): too wide are {}",
+                v["wide"]
+            ),
+        )?;
+        if width == 420 {
+            save(shots, "screenshot-narrow.png", b.screenshot()?)?;
+        }
+        let unnamed = b.eval(UNNAMED, json!([]))?;
+        check(unnamed == json!([]), format!("controls without an accessible name: {unnamed}"))?;
+        out.push(json!({ "window": width, "inner": inner, "page": page }));
+    }
+    Ok(out)
 }
 
 fn pointer(b: &Browser, actions: Value) -> Result<(), String> {

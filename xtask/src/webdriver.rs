@@ -100,6 +100,11 @@ impl Browser {
         http(self.port, method, &format!("/session/{}{path}", self.session), body.as_ref())
     }
 
+    /// Resizes the window to `width` x `height` CSS pixels.
+    pub fn resize(&self, width: u32, height: u32) -> Result<(), String> {
+        self.cmd("POST", "/window/rect", Some(json!({ "width": width, "height": height }))).map(|_| ())
+    }
+
     /// Loads `url`.
     pub fn goto(&self, url: &str) -> Result<(), String> {
         self.cmd("POST", "/url", Some(json!({ "url": url }))).map(|_| ())

@@ -3,9 +3,9 @@
 //! keyboard does the same (see the editor's hints).
 
 use crate::app::App;
+use crate::labels;
 use crate::model::{Model, Msg, Selection};
 use crate::scene::Scene;
-use courtesy_core::world::layout::Point;
 use yew::html::Scope;
 use yew::prelude::*;
 
@@ -15,17 +15,18 @@ pub const MAP_ID: &str = "map";
 /// Robots' colours, in the world's robot order.
 pub const ROBOT_COLOURS: [&str; 4] = ["#1b7f4c", "#7b3fb5", "#c2571a", "#1f5fa8"];
 
-/// The map's view box in metres, `(x, y, width, height)`: the rooms, and below them room for
-/// the longest list of objects on a fixture by the south wall.
-fn view_box(model: &Model, scene: &Scene) -> (f64, f64, f64, f64) {
+/// The map's view box in metres, `(x, y, width, height)`: the rooms, and any label that could
+/// only be squeezed in beyond them.
+fn view_box(model: &Model, placed: &[labels::Placement]) -> (f64, f64, f64, f64) {
     let rooms = &model.world.layout.rooms;
-    let maxx = rooms.iter().map(|r| r.max.x).fold(0.0, f64::max);
-    let listed = model.world.layout.fixtures.iter().map(|f| {
-        let n = scene.objects_at.get(&f.name).map_or(0, Vec::len);
-        f.pos.y + 0.3 + 0.22 * n as f64
-    });
-    let maxy = rooms.iter().map(|r| r.max.y).chain(listed).fold(0.0, f64::max);
-    (-0.4, -0.6, maxx + 0.8, maxy + 1.0)
+    let (mut x0, mut y0, mut x1, mut y1) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    for r in rooms {
+        (x0, y0, x1, y1) = (x0.min(r.min.x), y0.min(r.min.y), x1.max(r.max.x), y1.max(r.max.y));
+    }
+    for p in placed {
+        (x0, y0, x1, y1) = (x0.min(p.rect.x0), y0.min(p.rect.y0), x1.max(p.rect.x1), y1.max(p.rect.y1));
+    }
+    (x0 - 0.4, y0 - 0.6, x1 - x0 + 0.8, y1 - y0 + 1.0)
 }
 
 /// Where a pointer event is on the map, in metres (the SVG keeps its aspect ratio, centred).
@@ -40,19 +41,14 @@ fn metres(e: &MouseEvent, vb: (f64, f64, f64, f64)) -> Option<(f64, f64)> {
     Some((vb.0 + (e.client_x() as f64 - ox) / s, vb.1 + (e.client_y() as f64 - oy) / s))
 }
 
-fn label(o: &crate::scene::ShownObject) -> String {
-    if o.flags.is_empty() {
-        o.name.clone()
-    } else {
-        format!("{} ({})", o.name, o.flags.join(", "))
-    }
-}
-
 /// The map, showing [`Model::shown_facts`].
 pub fn map(model: &Model, link: &Scope<App>) -> Html {
     let facts = model.shown_facts();
     let scene = Scene::of(&facts);
-    let vb = view_box(model, &scene);
+    let dragged = model.drag.as_ref().map(|(name, p)| (name.as_str(), *p));
+    let (blocks, room_names) = labels::blocks(&model.world, &scene, dragged);
+    let placed = labels::place(&blocks, &room_names);
+    let vb = view_box(model, &placed);
     let world = &model.world;
     let on_move = link.batch_callback(move |e: MouseEvent| metres(&e, vb).map(|(x, y)| Msg::DragMove(x, y)));
     let dragging = model.drag.is_some();
@@ -76,8 +72,8 @@ pub fn map(model: &Model, link: &Scope<App>) -> Html {
                 <rect x={room.min.x.to_string()} y={room.min.y.to_string()}
                     width={(room.max.x - room.min.x).to_string()} height={(room.max.y - room.min.y).to_string()}
                     fill="#ffffff" stroke="#333" stroke-width="0.08" onclick={background.clone()} />
-                <text x={(room.min.x + 0.15).to_string()} y={(room.max.y - 0.15).to_string()}
-                    class="room-name" font-size="0.3" fill="#999">{ &room.name }</text>
+                <text x={labels::room_name_at(room.min.x, room.max.y).0.to_string()} y={labels::room_name_at(room.min.x, room.max.y).1.to_string()}
+                    class="room-name" font-size={labels::ROOM_FONT.to_string()} fill="#999">{ &room.name }</text>
             </g>
         }
     }).collect();
@@ -86,23 +82,30 @@ pub fn map(model: &Model, link: &Scope<App>) -> Html {
             stroke="#ffffff" stroke-width="0.12" /> }
     });
     let robot_ids = world.robot_ids();
-    let fixtures = world.layout.fixtures.iter().map(|f| {
-        let pos = match &model.drag {
-            Some((name, p)) if name == &f.name => *p,
-            _ => f.pos,
-        };
-        let Point { x, y } = pos;
+    let focus = model.lesson_focus();
+    // A selected robot's reach is outlined in its colour.
+    let reach: Option<(&[String], &str)> = match &model.selection {
+        Some(Selection::Robot(id)) => world.robot(id).ok().map(|r| {
+            let colour = robot_ids.iter().position(|x| x == id).map_or("#444", |i| ROBOT_COLOURS[i % 4]);
+            (r.reach.as_slice(), colour)
+        }),
+        _ => None,
+    };
+    let fixtures = world.layout.fixtures.iter().zip(&blocks).zip(&placed).map(|((f, block), at)| {
+        let (x, y) = (block.x, block.y);
         let selected = model.selection == Some(Selection::Fixture(f.name.clone()));
         let name = f.name.clone();
         let down = link.callback(move |e: MouseEvent| {
             e.stop_propagation();
             Msg::DragStart(name.clone())
         });
-        let east = world.layout.rooms.get(f.room).is_some_and(|r| r.max.x - x < 1.8);
-        let (tx, anchor) = if east { (x - 0.3, "end") } else { (x + 0.3, "start") };
         let fill = if f.high { "#d9c7a5" } else { "#c7d9e8" };
         let open = scene.open.contains(&f.name);
+        let font = (labels::FONT * at.scale).to_string();
+        let line_y = |k: usize| (at.baseline + labels::LINE * at.scale * k as f64).to_string();
+        let (tx, anchor) = (at.x.to_string(), at.anchor.svg());
         let objects = scene.objects_at.get(&f.name).cloned().unwrap_or_default();
+        let n_objects = objects.len();
         let objects = objects.iter().enumerate().map(|(i, o)| {
             let sel = model.selection == Some(Selection::Object(o.name.clone()));
             let name = o.name.clone();
@@ -111,39 +114,44 @@ pub fn map(model: &Model, link: &Scope<App>) -> Html {
                 Msg::Select(Some(Selection::Object(name.clone())))
             });
             let dirty = o.flags.iter().any(|f| f == "dirty");
-            let class = classes!("object", dirty.then_some("dirty"), sel.then_some("selected"));
+            let focused = focus.contains(&o.name);
+            let class = classes!(
+                "object", "label", dirty.then_some("dirty"), sel.then_some("selected"), focused.then_some("lesson-focus")
+            );
             html! {
-                <text x={tx.to_string()} y={(y + 0.3 + 0.22 * i as f64).to_string()} text-anchor={anchor}
-                    font-size="0.18" class={class} data-object={o.name.clone()} onmousedown={click}>{ label(o) }</text>
+                <text x={tx.clone()} y={line_y(1 + i)} text-anchor={anchor}
+                    font-size={font.clone()} class={class} data-object={o.name.clone()} onmousedown={click}>{ labels::object_line(o) }</text>
             }
         });
         let robots = scene.robots_at.get(&f.name).cloned().unwrap_or_default();
         let robots = robots.iter().enumerate().map(|(k, r)| {
             let colour = robot_ids.iter().position(|id| id == &r.id).map_or("#444", |i| ROBOT_COLOURS[i % 4]);
-            let cy = y - 0.45 - 0.32 * k as f64;
             let id = r.id.clone();
             let click = link.callback(move |e: MouseEvent| {
                 e.stop_propagation();
                 Msg::Select(Some(Selection::Robot(id.clone())))
             });
-            let held = if r.holding.is_empty() { String::new() } else { format!(" [{}]", r.holding.join(" ")) };
             let sel = model.selection == Some(Selection::Robot(r.id.clone()));
             html! {
                 <g class={classes!("robot", sel.then_some("selected"))} data-robot={r.id.clone()} onmousedown={click}>
-                    <circle cx={x.to_string()} cy={cy.to_string()} r="0.14" fill={colour} />
-                    <text x={tx.to_string()} y={(cy + 0.07).to_string()} text-anchor={anchor} font-size="0.18" fill={colour}>
-                        { format!("{}{held}", r.id) }
+                    <text class="label" x={tx.clone()} y={line_y(1 + n_objects + k)} text-anchor={anchor} font-size={font.clone()} fill={colour}>
+                        { format!("● {}", labels::robot_line(r)) }
                     </text>
                 </g>
             }
         });
+        let reached = reach.filter(|(r, _)| r.contains(&f.name)).map(|(_, colour)| html! {
+            <rect class="reach" x={(x - labels::FIXTURE_HALF - 0.07).to_string()} y={(y - labels::FIXTURE_HALF - 0.07).to_string()}
+                width="0.54" height="0.54" rx="0.1" fill="none" stroke={colour} stroke-width="0.05" />
+        });
         html! {
             <g class={classes!("fixture", selected.then_some("selected"))} data-fixture={f.name.clone()}>
-                <rect x={(x - 0.2).to_string()} y={(y - 0.2).to_string()} width="0.4" height="0.4" rx="0.06"
+                <rect x={(x - labels::FIXTURE_HALF).to_string()} y={(y - labels::FIXTURE_HALF).to_string()} width="0.4" height="0.4" rx="0.06"
                     fill={fill} stroke={if selected { "#e07000" } else { "#555" }}
                     stroke-width={if selected { "0.07" } else { "0.02" }}
                     stroke-dasharray={if open { "0.08 0.04" } else { "none" }} onmousedown={down} />
-                <text x={tx.to_string()} y={(y + 0.06).to_string()} text-anchor={anchor} font-size="0.2" font-weight="bold">
+                { for reached }
+                <text class="label" x={tx.clone()} y={line_y(0)} text-anchor={anchor} font-size={font.clone()} font-weight="bold">
                     { &f.name }{ if open { " (open)" } else { "" } }
                 </text>
                 { for objects }
@@ -163,6 +171,28 @@ pub fn map(model: &Model, link: &Scope<App>) -> Html {
             { for fixtures }
             <text x="0" y="-0.2" font-size="0.24" fill="#555" id="map-caption">{ caption }</text>
         </svg>
+    }
+}
+
+/// What the map's colours and marks mean.
+pub fn legend(model: &Model) -> Html {
+    let robots = model.world.robot_ids().into_iter().enumerate().map(|(i, id)| {
+        html! { <span class="key"><svg width="12" height="12" aria-hidden="true"><circle cx="6" cy="6" r="5" fill={ROBOT_COLOURS[i % 4]} /></svg>{ format!(" {id}") }</span> }
+    });
+    let swatch = |fill: &'static str, dash: bool| {
+        html! { <svg width="14" height="14" aria-hidden="true"><rect x="1" y="1" width="12" height="12" rx="2" fill={fill} stroke="#555"
+        stroke-dasharray={if dash { "3 2" } else { "none" }} /></svg> }
+    };
+    html! {
+        <p class="legend" id="legend" aria-label="map legend">
+            <span class="key">{ swatch("#c7d9e8", false) }{ " fixture" }</span>
+            <span class="key">{ swatch("#d9c7a5", false) }{ " high fixture (out of a short robot's reach)" }</span>
+            <span class="key">{ swatch("#ffffff", true) }{ " open" }</span>
+            <span class="key"><span class="dirty">{ "name (dirty, …)" }</span>{ " an object and its states (red: dirty)" }</span>
+            <span class="key"><span class="focus">{ "name" }</span>{ " the lesson's highlight" }</span>
+            <span class="key">{ "● robot, where it stands:" }</span>
+            { for robots }
+        </p>
     }
 }
 

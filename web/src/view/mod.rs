@@ -17,10 +17,12 @@ pub fn page(model: &Model, link: &Scope<App>) -> Html {
         <div class="courtesy" data-steps={model.steps.len().to_string()}
             data-busy={(model.busy.is_some() || model.loading > 0).to_string()}>
             { panels::header(model, link) }
+            { panels::lesson(model, link) }
             <div class="top">
                 <section class="map-area">
                     { panels::map_tabs(model, link) }
                     { map::map(model, link) }
+                    { map::legend(model) }
                     { notice(model, link) }
                     { panels::editor(model, link) }
                 </section>

@@ -3,6 +3,7 @@
 use super::chart::colour;
 use super::map::ROBOT_COLOURS;
 use crate::app::App;
+use crate::lessons::LESSONS;
 use crate::model::{Model, Msg, Selection, MAX_RUN};
 use crate::scene::{is_help, Scene};
 use courtesy_core::planning::Failure;
@@ -56,6 +57,58 @@ pub fn header(model: &Model, link: &Scope<App>) -> Html {
                 </label>
             </div>
         </header>
+    }
+}
+
+/// The Lessons menu, and the lesson shown: its narrative and whether what it narrates happened.
+pub fn lesson(model: &Model, link: &Scope<App>) -> Html {
+    let shown = model.lesson();
+    let current = shown.as_ref().map(|(i, _, _)| *i);
+    let options = LESSONS.iter().enumerate().map(|(i, l)| {
+        html! { <option value={i.to_string()} selected={current == Some(i)}>{ format!("{}. {} ({})", i + 1, l.title, l.figure) }</option> }
+    });
+    // "Your own scenario" is not a place to go: it only names a scenario that is no lesson.
+    let on_choose =
+        link.batch_callback(|e: Event| select_value(e).parse::<usize>().ok().map(Msg::OpenLesson));
+    let menu = html! {
+        <label>{ "Lessons " }
+            <select id="lessons" onchange={on_choose}>
+                <option value="" selected={current.is_none()}>{ "— your own scenario —" }</option>
+                { for options }
+            </select>
+        </label>
+    };
+    let Some((i, l, outcome)) = shown else {
+        return html! { <section class="panel lesson" id="lesson" data-lesson="">{ menu }</section> };
+    };
+    let (holds, said) = match &outcome {
+        None if model.steps.len() < l.steps() && model.busy.is_none() => (
+            "",
+            html! {
+                <p class="outcome">{ format!("The lesson's moment is step {}: ", l.steps()) }
+                    <button id="replay-lesson" onclick={link.callback(move |_| Msg::OpenLesson(i))}>{ "Replay the lesson" }</button></p>
+            },
+        ),
+        None => ("", html! { <p class="outcome">{ "Planning the lesson's steps…" }</p> }),
+        Some(o) if o.holds => ("true", html! { <p class="outcome holds">{ format!("✓ {}", o.said) }</p> }),
+        Some(o) => (
+            "false",
+            html! {
+                <p class="outcome fails">{ format!("✗ Not this time: {} (the estimator or the world was changed?)", o.said) }</p>
+            },
+        ),
+    };
+    let next = (i + 1 < LESSONS.len()).then(|| html! {
+        <button id="next-lesson" onclick={link.callback(move |_| Msg::OpenLesson(i + 1))}>{ "Next lesson →" }</button>
+    });
+    html! {
+        <section class="panel lesson" id="lesson" data-lesson={l.id} data-holds={holds} aria-live="polite">
+            <div class="row">{ menu }{ for next }</div>
+            <h2>{ format!("Lesson {}: {} ", i + 1, l.title) }<small>{ format!("(the paper's {})", l.figure) }</small></h2>
+            <p>{ l.narrative }</p>
+            { said }
+            <p class="hint">{ "Highlighted on the map and in “why this plan”: what the courteous and myopic plans leave in different places. Switch the map between the policies' worlds with the tabs." }</p>
+        </section>
     }
 }
 
@@ -201,6 +254,7 @@ fn robot_details(model: &Model, link: &Scope<App>, id: &str, disabled: bool) -> 
     html! {
         <div class="details" id="selection">
             <p><b>{ &r.id }</b>{ format!(" — {}", r.description) }</p>
+            <p class="reach">{ format!("Reaches (outlined on the map): {}", r.reach.join(", ")) }</p>
             <label>{ "Starts at " }<select id="move-robot" disabled={disabled} onchange={move_to}>{ for fixtures }</select></label>
         </div>
     }
@@ -224,7 +278,7 @@ pub fn robots(model: &Model, link: &Scope<App>) -> Html {
                 </label>
                 <details>
                     <summary>{ format!("responsibilities ({})", tasks.len()) }</summary>
-                    <table class="responsibilities"><tr><th>{ "task" }</th><th>{ "P" }</th></tr>{ for tasks }</table>
+                    <div class="scrolls"><table class="responsibilities"><tr><th>{ "task" }</th><th>{ "P" }</th></tr>{ for tasks }</table></div>
                 </details>
             </div>
         }
@@ -364,11 +418,13 @@ pub fn why(model: &Model, link: &Scope<App>) -> Html {
         .map(|c| c.anticipatory.iter().map(|(r, _)| r.clone()).collect())
         .unwrap_or_default();
     let head = robots.iter().map(|r| html! { <th>{ format!("V_ap {r}") }</th> });
+    let focus = model.lesson_focus();
     let rows = r.candidates.iter().enumerate().map(|(i, c)| {
         let aug = if c.augmentation.is_empty() { "(the task alone)".to_string() } else { c.augmentation.join(" ") };
+        let focused = c.augmentation.iter().any(|a| a.split([' ', '(', ')']).any(|w| focus.iter().any(|f| f == w)));
         let vs = c.anticipatory.iter().map(|(_, v)| html! { <td class="num">{ format!("{v:.1}") }</td> });
         html! {
-            <tr class={classes!(c.chosen.then_some("chosen"), (model.hover == Some(i)).then_some("hovered"))} data-candidate={i.to_string()}
+            <tr class={classes!(c.chosen.then_some("chosen"), (model.hover == Some(i)).then_some("hovered"), focused.then_some("lesson-focus"))} data-candidate={i.to_string()}
                 onmouseenter={link.callback(move |_| Msg::Hover(Some(i)))} onmouseleave={link.callback(|_| Msg::Hover(None))}
                 onfocus={link.callback(move |_| Msg::Hover(Some(i)))} tabindex="0">
                 <td class="num">{ i + 1 }</td>
@@ -384,10 +440,12 @@ pub fn why(model: &Model, link: &Scope<App>) -> Html {
         <section class="panel why">
             <h2>{ format!("Why this plan — courteous, step {}: {}: {}", r.step, r.robot, r.task) }</h2>
             <p class="hint">{ "Candidates from focused sampling. The chosen one minimises plan cost + Σ V_ap over the robots present. Hover a row to see the world it leaves on the map." }</p>
-            <table id="why">
-                <tr><th>{ "#" }</th><th>{ "goal added" }</th><th>{ "plan cost (s)" }</th>{ for head }<th>{ "total" }</th><th></th></tr>
-                { for rows }
-            </table>
+            <div class="scrolls">
+                <table id="why">
+                    <tr><th>{ "#" }</th><th>{ "goal added" }</th><th>{ "plan cost (s)" }</th>{ for head }<th>{ "total" }</th><th></th></tr>
+                    { for rows }
+                </table>
+            </div>
         </section>
     }
 }
@@ -398,7 +456,7 @@ pub fn export(model: &Model, link: &Scope<App>) -> Html {
         <section class="panel export">
             <h2>{ "Share and export" }</h2>
             <p>{ "This page's URL holds the world, its edits, the robots and the tasks stepped: send it and it replays." }</p>
-            <input id="scenario-text" type="text" readonly=true value={model.scenario.encode()} size="60" />
+            <input id="scenario-text" type="text" readonly=true aria-label="this scenario's link" value={model.scenario.encode()} size="60" />
             <div class="row">
                 <button id="export-pddl" onclick={link.callback(|_| Msg::ExportPddl)}>{ "domain.pddl + problem.pddl (next task, shown world)" }</button>
                 <button id="export-plans" disabled={model.steps.is_empty()} onclick={link.callback(|_| Msg::ExportPlans)}>{ "Last step's plans (IPC)" }</button>
