@@ -139,9 +139,10 @@ impl Component for App {
     }
 
     fn update(&mut self, ctx: &Context<Self>, msg: Self::Message) -> bool {
-        // For the end-to-end test: interactive once the worker has the world (the page is
-        // usable; a lesson's steps are still being planned), and when those are planned too.
-        // The first mark of each name is the page's.
+        // For the end-to-end test: "interactive" once the worker has the world (the map is
+        // drawn, the menus and tabs answer; the page stays busy, so stepping and editing wait,
+        // while a link's steps are replayed), and "loaded" when those are planned too. The first
+        // mark of each name is the page's.
         let mark = match &msg {
             Msg::Engine(Response::Started { .. }) => Some("courtesy-interactive"),
             Msg::Engine(Response::Loaded { .. }) => Some("courtesy-loaded"),

@@ -107,6 +107,8 @@ pub const FONT: f64 = 0.18;
 pub const LINE: f64 = 0.22;
 /// Half the side of a fixture's square, metres.
 pub const FIXTURE_HALF: f64 = 0.2;
+/// How far a selected robot's reach outline stands off a fixture's square, metres.
+pub const REACH_RING: f64 = 0.07;
 /// Clear space kept around every block, metres.
 const GAP: f64 = 0.05;
 /// The walls' half-thickness plus a margin, kept clear inside each room, metres.
@@ -131,8 +133,11 @@ fn size(block: &Block, scale: f64) -> (f64, f64) {
 /// right or left, level with it, then higher or lower; below or above it.
 fn spots(x: f64, y: f64, h: f64) -> Vec<(Anchor, f64, f64)> {
     let side = FIXTURE_HALF + 0.08;
+    // The block's top such that its first line (the fixture's name) reads level with the fixture.
     let level = y - 0.14;
     let mut out = Vec::new();
+    // Level, then with its bottom level with the fixture's (a tall block by a south wall), then
+    // ever further up and down.
     let mut dys = vec![0.0, -(h - 0.3)];
     dys.extend((1..=10).flat_map(|k| [-0.2 * k as f64, 0.2 * k as f64]));
     for away in [side, side + 0.4] {
@@ -222,7 +227,7 @@ fn place_in(blocks: &[Block], obstacles: &[Rect], order: &[usize]) -> (Vec<Place
     (out.into_iter().map(|p| p.expect("every block is placed")).collect(), failed)
 }
 
-/// A fixture's square, with a little room around it.
+/// A fixture's square (blocks keep [`GAP`] from it, as from everything).
 pub fn fixture_rect(x: f64, y: f64) -> Rect {
     Rect { x0: x - FIXTURE_HALF, y0: y - FIXTURE_HALF, x1: x + FIXTURE_HALF, y1: y + FIXTURE_HALF }
 }
@@ -346,7 +351,24 @@ mod tests {
         // Fourteen lines (3.1 m) do not fit in a 3 m room at full size.
         let p = place(&[block(14)], &[]);
         assert!(p[0].scale < 1.0, "{p:?}");
-        let p = place(&[block(40)], &[]);
-        assert_eq!(p[0].scale, SCALES[SCALES.len() - 1], "the smallest size, overlapping least");
+        let hopeless = block(40);
+        let p = place(std::slice::from_ref(&hopeless), &[]);
+        assert_eq!(p[0].scale, SCALES[SCALES.len() - 1], "the smallest size");
+        // ...at the spot that overlaps least: its own fixture, and (ten times) outside the room.
+        let inner = Rect { x0: room.x0 + WALL, y0: room.y0 + WALL, x1: room.x1 - WALL, y1: room.y1 - WALL };
+        let badness = |r: &Rect| {
+            fixture_rect(hopeless.x, hopeless.y).overlap(&r.grown(GAP))
+                + 10.0 * (r.area() - r.overlap(&inner))
+        };
+        let (w, h) = size(&hopeless, p[0].scale);
+        let least = spots(hopeless.x, hopeless.y, h)
+            .into_iter()
+            .map(|(a, x, top)| badness(&rect_of(a, x, top, w, h)))
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            (badness(&p[0].rect) - least).abs() < 1e-9,
+            "{} against the least {least}",
+            badness(&p[0].rect)
+        );
     }
 }

@@ -61,8 +61,8 @@ pub enum Claim {
         /// The fixture.
         fixture: &'static str,
     },
-    /// Courteous planning pays more than myopic for step `first` and less over all the lesson's
-    /// steps.
+    /// Courteous planning pays more than myopic for step `first`, then calls for help less
+    /// often in the steps after it, and pays less over all the lesson's steps.
     PaysOffLater {
         /// The step whose extra cost pays off.
         first: usize,
@@ -108,9 +108,9 @@ pub const LESSONS: &[Lesson] = &[
         id: "near-the-sink",
         title: "The dirty pan near the sink",
         figure: "Fig. 1",
-        narrative: "All three robots share the restaurant and the cook makes pasta. The myopic cook puts \
-            the dirty pan down where it is nearest, out of the short cleaner's reach; the courteous \
-            cook, weighing every robot's future, leaves it where the cleaner can wash it without help.",
+        narrative: "All three robots share the restaurant and the cook makes pasta. The myopic cook leaves \
+            the dirty pan wherever its own plan ends; the courteous cook, weighing every robot's future, \
+            puts it on the rack by the sink, which the short cleaner reaches to wash it without help.",
         fragment: "w=restaurant&s=4&r=cook.server.cleaner&t=cook:make-pasta",
         claim: Claim::PutOn { step: 1, item: Item::CookedIn, fixture: "rack" },
     },
@@ -131,12 +131,22 @@ pub const LESSONS: &[Lesson] = &[
         figure: "Fig. 4",
         narrative: "Three tasks in a row: the cook makes oats, the server serves them, the cleaner washes \
             the pan. The courteous cook's first task costs more than the myopic cook's, because it \
-            moves the pan off the stove; the server and the cleaner then need no help, and the whole \
-            sequence costs less. Compare the totals and the help calls in red.",
+            moves the pan off the stove; the server and the cleaner then call for help less often, and \
+            the whole sequence costs less. Compare the totals and the help calls in red.",
         fragment: "w=restaurant&s=0&r=cook.server.cleaner&t=cook:make-oats;server:serve-food:table1;cleaner:clean-item:pan",
         claim: Claim::PaysOffLater { first: 1 },
     },
 ];
+
+impl Claim {
+    /// The step whose plans the claim compares (and whose differences are highlighted).
+    pub fn step(&self) -> usize {
+        match *self {
+            Claim::LeftInReach { step, .. } | Claim::PutOn { step, .. } => step,
+            Claim::PaysOffLater { first } => first,
+        }
+    }
+}
 
 impl Lesson {
     /// The lesson's scenario.
@@ -194,18 +204,21 @@ impl Lesson {
             Claim::PaysOffLater { first } => {
                 let cost =
                     |p: PolicyKind, s: &[StepEntry]| s.iter().map(|e| e.view(p).record.cost).sum::<f64>();
-                let help = |p: PolicyKind| steps.iter().map(|e| e.view(p).record.help_calls).sum::<usize>();
+                let help = |p: PolicyKind, s: &[StepEntry]| {
+                    s.iter().map(|e| e.view(p).record.help_calls).sum::<usize>()
+                };
                 let one = &steps[first - 1..first];
                 let [m1, c1] = [PolicyKind::Myopic, PolicyKind::Courteous].map(|p| cost(p, one));
                 let [m, c] = [PolicyKind::Myopic, PolicyKind::Courteous].map(|p| cost(p, steps));
+                let [mh, ch] = [PolicyKind::Myopic, PolicyKind::Courteous].map(|p| help(p, &steps[first..]));
                 Outcome {
-                    holds: c1 > m1 && c < m,
+                    holds: c1 > m1 && ch < mh && c < m,
                     said: format!(
-                        "Task {first}: courteous {c1:.1} s, myopic {m1:.1} s. All {} tasks: courteous {c:.1} s \
-                         ({}), myopic {m:.1} s ({}).",
+                        "Task {first}: courteous {c1:.1} s, myopic {m1:.1} s. The tasks after it: courteous \
+                         {}, myopic {}. All {} tasks: courteous {c:.1} s, myopic {m:.1} s.",
+                        help_calls(ch),
+                        help_calls(mh),
                         steps.len(),
-                        help_calls(help(PolicyKind::Courteous)),
-                        help_calls(help(PolicyKind::Myopic)),
                     ),
                     focus: moved_apart(&steps[first - 1]),
                 }
@@ -279,7 +292,11 @@ fn place(at: &Option<String>) -> String {
 fn moved_apart(step: &StepEntry) -> Vec<String> {
     let at = |p: PolicyKind| places(step.view(p).trajectory.last().map_or(&[][..], Vec::as_slice));
     let (m, c) = (at(PolicyKind::Myopic), at(PolicyKind::Courteous));
-    let mut out: Vec<String> = c.iter().filter(|x| !m.contains(x)).map(|(o, _)| o.clone()).collect();
+    let differ = |a: &[(String, String)], b: &[(String, String)]| {
+        a.iter().filter(|x| !b.contains(x)).map(|(o, _)| o.clone()).collect::<Vec<_>>()
+    };
+    let mut out = differ(&c, &m);
+    out.extend(differ(&m, &c));
     out.sort();
     out.dedup();
     out

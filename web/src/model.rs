@@ -508,7 +508,11 @@ impl Model {
             }
             Msg::OpenLesson(i) => match LESSONS.get(i) {
                 Some(lesson) => self.replace(lesson.scenario()),
-                None => self.error(format!("There is no lesson {}: there are {}", i + 1, LESSONS.len())),
+                None => self.error(format!(
+                    "There is no lesson {}: there are {}",
+                    i.saturating_add(1),
+                    LESSONS.len()
+                )),
             },
         }
     }
@@ -688,6 +692,9 @@ impl Model {
                 self.busy = Some(Busy { label: format!("step {step} ({task}): {policy} planned"), done, of });
                 Vec::new()
             }
+            // The engine answers in order, so while an earlier load is still being answered
+            // (two or more outstanding) its replayed steps belong to a scenario since replaced.
+            Response::Stepped { .. } if self.loading > 1 => Vec::new(),
             Response::Stepped { task, views, ms } => {
                 self.steps.push(StepEntry { task, views, ms });
                 self.hover = None;
@@ -936,6 +943,22 @@ pub(crate) mod tests {
         let effects = m.update(Msg::SetSeed("9".into()));
         settle(&mut m, &mut e, effects);
         assert!(m.lesson().is_none(), "another world is no lesson");
+    }
+
+    #[test]
+    fn a_lesson_opened_while_another_replays_shows_only_its_own_steps() {
+        // The page's first load (lesson 1, one step) is still unanswered when lesson 4 opens.
+        let (mut m, first) = Model::from_fragment("");
+        let mut e = Engine::default();
+        let second = m.update(Msg::OpenLesson(3));
+        let mut effects = first;
+        effects.extend(second);
+        settle(&mut m, &mut e, effects);
+        assert_eq!(m.scenario, LESSONS[3].scenario());
+        assert_eq!(m.steps.len(), 1, "{:?}", m.steps.iter().map(|s| &s.task).collect::<Vec<_>>());
+        assert_eq!(m.steps[0].task, LESSONS[3].scenario().tasks[0]);
+        assert!(m.busy.is_none());
+        assert!(m.lesson().is_some_and(|(i, _, o)| i == 3 && o.is_some_and(|o| o.holds)));
     }
 
     #[test]

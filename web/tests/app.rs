@@ -106,6 +106,17 @@ async fn the_restaurant_is_drawn_with_three_policies() {
     assert_eq!(find(&host, "#lesson").get_attribute("data-lesson").as_deref(), Some(""), "no lesson");
 }
 
+/// Waits (up to a minute) until the page shows the scenario `fragment`.
+async fn showing(host: &Element, fragment: &str) {
+    for _ in 0..3000 {
+        if scenario_text(host) == fragment {
+            return;
+        }
+        TimeoutFuture::new(20).await;
+    }
+    panic!("the page never showed {fragment}: it shows {}", scenario_text(host));
+}
+
 /// The lesson shown holds what it narrates, and the map highlights what moved apart.
 fn lesson_shown_holds(host: &Element, id: &str) {
     let panel = find(host, "#lesson");
@@ -122,12 +133,11 @@ async fn the_page_opens_on_the_first_lesson_and_the_menu_opens_the_others() {
     lesson_shown_holds(&host, LESSONS[0].id);
     let home = LESSONS.iter().position(|l| l.fragment.starts_with("w=home")).unwrap();
     set_select(&host, "#lessons", &home.to_string());
-    settle_render().await;
+    showing(&host, LESSONS[home].fragment).await;
     idle(&host, Some(LESSONS[home].steps())).await;
-    assert_eq!(scenario_text(&host), LESSONS[home].fragment);
     lesson_shown_holds(&host, LESSONS[home].id);
     click(&host, "#next-lesson");
-    settle_render().await;
+    showing(&host, LESSONS[home + 1].fragment).await;
     idle(&host, Some(LESSONS[home + 1].steps())).await;
     lesson_shown_holds(&host, LESSONS[home + 1].id);
 }

@@ -70,11 +70,19 @@ const COSTS: &str = "return [...document.querySelectorAll('.policy')].map(p => (
 
 /// The page's controls (what the keyboard reaches) that have no accessible name: no text, no
 /// `aria-label`, no `<label>` around or for them.
-const UNNAMED: &str = "return [...document.querySelectorAll('button, select, input, textarea, [tabindex]')] \
+const UNNAMED: &str = "const words = l => { if (!l) return ''; const c = l.cloneNode(true); \
+      c.querySelectorAll('select, input, textarea').forEach(x => x.remove()); return c.textContent.trim(); }; \
+    return [...document.querySelectorAll('button, select, input, textarea, [tabindex]')] \
     .filter(e => !((e.getAttribute('aria-label') || '').trim() || (e.tagName === 'BUTTON' && e.textContent.trim()) \
-      || e.closest('label') || (e.id && document.querySelector(`label[for=\"${e.id}\"]`)) \
+      || words(e.closest('label')) || (e.id && words(document.querySelector(`label[for=\"${e.id}\"]`))) \
       || (e.tagName === 'TR' && e.textContent.trim()) || (e.title || '').trim())) \
     .slice(0, 8).map(e => e.outerHTML.slice(0, 80));";
+
+/// Checks that every control on the page has an accessible name.
+fn all_named(b: &Browser, what: &str) -> Result<(), String> {
+    let unnamed = b.eval(UNNAMED, json!([]))?;
+    check(unnamed == json!([]), format!("{what}: controls without an accessible name: {unnamed}"))
+}
 
 /// The map's labels (fixtures' names, objects, robots, rooms' names) that overlap another or
 /// cross a wall (lie in no room whole), by their boxes as Chromium drew them.
@@ -313,6 +321,7 @@ fn scenario(cli: &Cli, b: &Browser, base: &str, shots: &Path) -> Result<Value, S
     // Keyboard: select a fixture by clicking, move it with the arrow keys.
     b.click("[data-fixture=\"counter\"] rect")?;
     wait_text(b, "#selection", "counter")?;
+    all_named(b, "a fixture selected")?;
     b.keys("#map", "\u{E014}\u{E014}")?; // → →
     wait_ready(b)?;
     let h = hash(b)?;
@@ -335,6 +344,7 @@ fn scenario(cli: &Cli, b: &Browser, base: &str, shots: &Path) -> Result<Value, S
     // An object's state: select the first one on the map, mark it dirty (or clean).
     b.click("#map [data-object]")?;
     wait_text(b, "#selection", "a ")?;
+    all_named(b, "an object selected")?;
     b.click("#selection input[type=checkbox]")?;
     wait_ready(b)?;
     check(hash(b)?.contains("set:"), "ticking a state did not change the object")?;
@@ -347,6 +357,14 @@ fn scenario(cli: &Cli, b: &Browser, base: &str, shots: &Path) -> Result<Value, S
     b.click("#notice .dismiss")?;
 
     // Robots: any subset; back to all three.
+    // A robot selected on the map: what it reaches is outlined and listed.
+    b.click("#map [data-robot=\"cleaner\"]")?;
+    wait_text(b, "#selection", "Reaches")?;
+    all_named(b, "a robot selected")?;
+    let outlined = b.eval("return document.querySelectorAll('#map rect.reach').length;", json!([]))?;
+    check(outlined.as_u64().unwrap_or(0) >= 1, "selecting the cleaner outlined nothing it reaches")?;
+    b.keys("#map", "\u{E00C}")?; // Esc deselects
+
     b.click("#robot-cleaner")?;
     wait_ready(b)?;
     check(hash(b)?.contains("r=cook.server&"), "unticking the cleaner did not remove it")?;
@@ -386,9 +404,11 @@ fn scenario(cli: &Cli, b: &Browser, base: &str, shots: &Path) -> Result<Value, S
     let labels = labels_clear(b, "the restaurant after five steps")?;
     for p in ["myopic", "selfish"] {
         b.click(&format!("#view-{p}"))?;
+        wait_text(b, "#map-caption", &format!("{p}'s world after step 5"))?;
         labels_clear(b, &format!("{p}'s world after five steps"))?;
     }
     b.click("#view-courteous")?;
+    wait_text(b, "#map-caption", "courteous's world after step 5")?;
 
     // "Why this plan": hovering a candidate shows its terminal state on the map.
     let rows = b.eval("return document.querySelectorAll('#why tr[data-candidate]').length;", json!([]))?;
@@ -541,8 +561,8 @@ fn widths(b: &Browser, base: &str, shots: &Path) -> Result<Vec<Value>, String> {
     let mut out = Vec::new();
     for width in [1024, 760, 420] {
         b.resize(width, 900)?;
+        // A full load (the URL loses its fragment), over before `goto` returns.
         b.goto(base)?;
-        b.eval("location.reload(); return true;", json!([]))?;
         wait_ready(b)?;
         let v = b.eval(
             "return { inner: window.innerWidth, page: document.documentElement.scrollWidth, \
@@ -561,8 +581,7 @@ fn widths(b: &Browser, base: &str, shots: &Path) -> Result<Vec<Value>, String> {
         if width == 420 {
             save(shots, "screenshot-narrow.png", b.screenshot()?)?;
         }
-        let unnamed = b.eval(UNNAMED, json!([]))?;
-        check(unnamed == json!([]), format!("controls without an accessible name: {unnamed}"))?;
+        all_named(b, &format!("the first lesson at {width} px"))?;
         out.push(json!({ "window": width, "inner": inner, "page": page }));
     }
     Ok(out)

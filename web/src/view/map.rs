@@ -140,9 +140,10 @@ pub fn map(model: &Model, link: &Scope<App>) -> Html {
                 </g>
             }
         });
+        let ring = labels::FIXTURE_HALF + labels::REACH_RING;
         let reached = reach.filter(|(r, _)| r.contains(&f.name)).map(|(_, colour)| html! {
-            <rect class="reach" x={(x - labels::FIXTURE_HALF - 0.07).to_string()} y={(y - labels::FIXTURE_HALF - 0.07).to_string()}
-                width="0.54" height="0.54" rx="0.1" fill="none" stroke={colour} stroke-width="0.05" />
+            <rect class="reach" x={(x - ring).to_string()} y={(y - ring).to_string()}
+                width={(2.0 * ring).to_string()} height={(2.0 * ring).to_string()} rx="0.1" fill="none" stroke={colour} stroke-width="0.05" />
         });
         html! {
             <g class={classes!("fixture", selected.then_some("selected"))} data-fixture={f.name.clone()}>

@@ -67,13 +67,13 @@ pub fn lesson(model: &Model, link: &Scope<App>) -> Html {
     let options = LESSONS.iter().enumerate().map(|(i, l)| {
         html! { <option value={i.to_string()} selected={current == Some(i)}>{ format!("{}. {} ({})", i + 1, l.title, l.figure) }</option> }
     });
-    // "Your own scenario" is not a place to go: it only names a scenario that is no lesson.
+    // "Your own scenario" (disabled) only names a scenario that is no lesson.
     let on_choose =
         link.batch_callback(|e: Event| select_value(e).parse::<usize>().ok().map(Msg::OpenLesson));
     let menu = html! {
         <label>{ "Lessons " }
-            <select id="lessons" onchange={on_choose}>
-                <option value="" selected={current.is_none()}>{ "— your own scenario —" }</option>
+            <select id="lessons" onchange={on_choose} disabled={model.planning()}>
+                <option value="" disabled=true selected={current.is_none()}>{ "— your own scenario —" }</option>
                 { for options }
             </select>
         </label>
@@ -94,7 +94,7 @@ pub fn lesson(model: &Model, link: &Scope<App>) -> Html {
         Some(o) => (
             "false",
             html! {
-                <p class="outcome fails">{ format!("✗ Not this time: {} (the estimator or the world was changed?)", o.said) }</p>
+                <p class="outcome fails">{ format!("✗ Not this time: {} (with the other estimator?)", o.said) }</p>
             },
         ),
     };
@@ -107,7 +107,7 @@ pub fn lesson(model: &Model, link: &Scope<App>) -> Html {
             <h2>{ format!("Lesson {}: {} ", i + 1, l.title) }<small>{ format!("(the paper's {})", l.figure) }</small></h2>
             <p>{ l.narrative }</p>
             { said }
-            <p class="hint">{ "Highlighted on the map and in “why this plan”: what the courteous and myopic plans leave in different places. Switch the map between the policies' worlds with the tabs." }</p>
+            <p class="hint">{ format!("Highlighted on the map and in “why this plan”: what the courteous and myopic plans of task {} leave in different places. Switch the map between the policies' worlds with the tabs.", l.claim.step()) }</p>
         </section>
     }
 }
