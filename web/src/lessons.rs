@@ -11,6 +11,7 @@
 //! the oracle in the behaviour tests of `tests/` (`courteous_behaviour.rs`, `home_courtesy.rs`).
 
 use crate::model::StepEntry;
+use crate::scene::Scene;
 use courtesy_core::{PolicyKind, Scenario, World};
 
 /// One lesson.
@@ -253,19 +254,20 @@ fn cooked_in(plan: &[String]) -> Option<String> {
     })
 }
 
-/// Where each object is among `facts`: (object, its location or `held by <robot>`).
+/// Where each object is among `facts`, as the map's [`Scene`] reads them: (object, its
+/// location or `held by <robot>`).
 fn places(facts: &[String]) -> Vec<(String, String)> {
-    facts
+    let scene = Scene::of(facts);
+    let on = scene
+        .objects_at
         .iter()
-        .filter_map(|f| {
-            let words: Vec<&str> = f.trim_matches(['(', ')']).split_whitespace().collect();
-            match words[..] {
-                ["at", o, l] => Some((o.to_string(), l.to_string())),
-                ["holding", r, o] => Some((o.to_string(), format!("held by {r}"))),
-                _ => None,
-            }
-        })
-        .collect()
+        .flat_map(|(at, objects)| objects.iter().map(|o| (o.name.clone(), at.clone())));
+    let held = scene
+        .robots_at
+        .values()
+        .flatten()
+        .flat_map(|r| r.holding.iter().map(|o| (o.clone(), format!("held by {}", r.id))));
+    on.chain(held).collect()
 }
 
 /// Where `object` is among `facts`.

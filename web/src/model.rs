@@ -288,11 +288,6 @@ impl Model {
         Some((i, lesson, outcome))
     }
 
-    /// The objects the lesson shown highlights (none outside a lesson).
-    pub fn lesson_focus(&self) -> Vec<String> {
-        self.lesson().and_then(|(_, _, o)| o).map(|o| o.focus).unwrap_or_default()
-    }
-
     /// The tasks the next step can be: the chosen robot's responsibilities.
     pub fn next_tasks(&self) -> Vec<(Task, f64)> {
         self.world.responsibilities(&self.next.0).map(|r| r.tasks.clone()).unwrap_or_default()

@@ -15,6 +15,11 @@ pub const MAP_ID: &str = "map";
 /// Robots' colours, in the world's robot order.
 pub const ROBOT_COLOURS: [&str; 4] = ["#1b7f4c", "#7b3fb5", "#c2571a", "#1f5fa8"];
 
+/// Robot `id`'s colour: its place among `robot_ids` (the world's order), grey if not among them.
+fn robot_colour(robot_ids: &[String], id: &str) -> &'static str {
+    robot_ids.iter().position(|x| x == id).map_or("#444", |i| ROBOT_COLOURS[i % ROBOT_COLOURS.len()])
+}
+
 /// The map's view box in metres, `(x, y, width, height)`: the rooms, and any label that could
 /// only be squeezed in beyond them.
 fn view_box(model: &Model, placed: &[labels::Placement]) -> (f64, f64, f64, f64) {
@@ -41,8 +46,8 @@ fn metres(e: &MouseEvent, vb: (f64, f64, f64, f64)) -> Option<(f64, f64)> {
     Some((vb.0 + (e.client_x() as f64 - ox) / s, vb.1 + (e.client_y() as f64 - oy) / s))
 }
 
-/// The map, showing [`Model::shown_facts`].
-pub fn map(model: &Model, link: &Scope<App>) -> Html {
+/// The map, showing [`Model::shown_facts`]; the objects in `focus` (a lesson's) are highlighted.
+pub fn map(model: &Model, link: &Scope<App>, focus: &[String]) -> Html {
     let facts = model.shown_facts();
     let scene = Scene::of(&facts);
     let dragged = model.drag.as_ref().map(|(name, p)| (name.as_str(), *p));
@@ -82,13 +87,11 @@ pub fn map(model: &Model, link: &Scope<App>) -> Html {
             stroke="#ffffff" stroke-width="0.12" /> }
     });
     let robot_ids = world.robot_ids();
-    let focus = model.lesson_focus();
     // A selected robot's reach is outlined in its colour.
     let reach: Option<(&[String], &str)> = match &model.selection {
-        Some(Selection::Robot(id)) => world.robot(id).ok().map(|r| {
-            let colour = robot_ids.iter().position(|x| x == id).map_or("#444", |i| ROBOT_COLOURS[i % 4]);
-            (r.reach.as_slice(), colour)
-        }),
+        Some(Selection::Robot(id)) => {
+            world.robot(id).ok().map(|r| (r.reach.as_slice(), robot_colour(&robot_ids, id)))
+        }
         _ => None,
     };
     let fixtures = world.layout.fixtures.iter().zip(&blocks).zip(&placed).map(|((f, block), at)| {
@@ -125,7 +128,7 @@ pub fn map(model: &Model, link: &Scope<App>) -> Html {
         });
         let robots = scene.robots_at.get(&f.name).cloned().unwrap_or_default();
         let robots = robots.iter().enumerate().map(|(k, r)| {
-            let colour = robot_ids.iter().position(|id| id == &r.id).map_or("#444", |i| ROBOT_COLOURS[i % 4]);
+            let colour = robot_colour(&robot_ids, &r.id);
             let id = r.id.clone();
             let click = link.callback(move |e: MouseEvent| {
                 e.stop_propagation();

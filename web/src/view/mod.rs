@@ -13,15 +13,18 @@ use yew::prelude::*;
 
 /// The whole page.
 pub fn page(model: &Model, link: &Scope<App>) -> Html {
+    // Judged once a render (the map re-renders on every pointer move of a drag).
+    let lesson = model.lesson();
+    let focus: &[String] = lesson.as_ref().and_then(|(_, _, o)| o.as_ref()).map_or(&[], |o| &o.focus);
     html! {
         <div class="courtesy" data-steps={model.steps.len().to_string()}
             data-busy={(model.busy.is_some() || model.loading > 0).to_string()}>
             { panels::header(model, link) }
-            { panels::lesson(model, link) }
+            { panels::lesson(model, link, lesson.as_ref()) }
             <div class="top">
                 <section class="map-area">
                     { panels::map_tabs(model, link) }
-                    { map::map(model, link) }
+                    { map::map(model, link, focus) }
                     { map::legend(model) }
                     { notice(model, link) }
                     { panels::editor(model, link) }
@@ -33,7 +36,7 @@ pub fn page(model: &Model, link: &Scope<App>) -> Html {
                 </section>
             </div>
             { panels::policies(model, link) }
-            { panels::why(model, link) }
+            { panels::why(model, link, focus) }
             { panels::export(model, link) }
         </div>
     }

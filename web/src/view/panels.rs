@@ -3,7 +3,7 @@
 use super::chart::colour;
 use super::map::ROBOT_COLOURS;
 use crate::app::App;
-use crate::lessons::LESSONS;
+use crate::lessons::{Lesson, Outcome, LESSONS};
 use crate::model::{Model, Msg, Selection, MAX_RUN};
 use crate::scene::{is_help, Scene};
 use courtesy_core::planning::Failure;
@@ -60,10 +60,10 @@ pub fn header(model: &Model, link: &Scope<App>) -> Html {
     }
 }
 
-/// The Lessons menu, and the lesson shown: its narrative and whether what it narrates happened.
-pub fn lesson(model: &Model, link: &Scope<App>) -> Html {
-    let shown = model.lesson();
-    let current = shown.as_ref().map(|(i, _, _)| *i);
+/// The Lessons menu, and the lesson `shown` ([`Model::lesson`]): its narrative and whether what
+/// it narrates happened.
+pub fn lesson(model: &Model, link: &Scope<App>, shown: Option<&(usize, &Lesson, Option<Outcome>)>) -> Html {
+    let current = shown.map(|(i, _, _)| *i);
     let options = LESSONS.iter().enumerate().map(|(i, l)| {
         html! { <option value={i.to_string()} selected={current == Some(i)}>{ format!("{}. {} ({})", i + 1, l.title, l.figure) }</option> }
     });
@@ -78,10 +78,10 @@ pub fn lesson(model: &Model, link: &Scope<App>) -> Html {
             </select>
         </label>
     };
-    let Some((i, l, outcome)) = shown else {
+    let Some((i, l, outcome)) = shown.map(|(i, l, o)| (*i, *l, o)) else {
         return html! { <section class="panel lesson" id="lesson" data-lesson="">{ menu }</section> };
     };
-    let (holds, said) = match &outcome {
+    let (holds, said) = match outcome {
         None if model.steps.len() < l.steps() && model.busy.is_none() => (
             "",
             html! {
@@ -406,8 +406,9 @@ pub fn policies(model: &Model, link: &Scope<App>) -> Html {
     html! { <section class="policies">{ for columns }</section> }
 }
 
-/// "Why this plan": the courteous candidates of the last step, scored.
-pub fn why(model: &Model, link: &Scope<App>) -> Html {
+/// "Why this plan": the courteous candidates of the last step, scored; those whose added goal
+/// names an object in `focus` (a lesson's) are highlighted.
+pub fn why(model: &Model, link: &Scope<App>, focus: &[String]) -> Html {
     let Some(last) = model.steps.last() else {
         return html! { <section class="panel why"><h2>{ "Why this plan" }</h2><p class="hint">{ "Step a task to see the courteous candidates." }</p></section> };
     };
@@ -418,7 +419,6 @@ pub fn why(model: &Model, link: &Scope<App>) -> Html {
         .map(|c| c.anticipatory.iter().map(|(r, _)| r.clone()).collect())
         .unwrap_or_default();
     let head = robots.iter().map(|r| html! { <th>{ format!("V_ap {r}") }</th> });
-    let focus = model.lesson_focus();
     let rows = r.candidates.iter().enumerate().map(|(i, c)| {
         let aug = if c.augmentation.is_empty() { "(the task alone)".to_string() } else { c.augmentation.join(" ") };
         let focused = c.augmentation.iter().any(|a| a.split([' ', '(', ')']).any(|w| focus.iter().any(|f| f == w)));
