@@ -1,9 +1,12 @@
-//! The page as a Yew component: it owns the [`Model`], draws it ([`crate::view`]), and carries
-//! out the model's [`Effect`]s — requests to the planning engine (in a web worker, or inline in
-//! tests), the URL fragment, downloads, the animation timer.
+//! The page as a Yew component: two tabs, the robots' page and the PDDL playground
+//! ([`crate::playground::page`]). It owns the robots' [`Model`], draws it ([`crate::view`]), and
+//! carries out the model's [`Effect`]s — requests to the planning engine (in a web worker, or
+//! inline in tests), the URL fragment, downloads, the animation timer.
 
 use crate::engine::{Engine, Request, Response};
 use crate::model::{Effect, Model, Msg};
+use crate::playground::link::{is_playground, PREFIX};
+use crate::playground::page::Playground;
 use crate::view;
 use gloo::timers::callback::{Interval, Timeout};
 use std::cell::RefCell;
@@ -42,6 +45,29 @@ enum Backend {
     Broken(String),
 }
 
+/// The page's tabs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Tab {
+    /// The robots: lessons, the map, the three policies.
+    Robots,
+    /// The PDDL playground.
+    Playground,
+}
+
+/// What the page's component is told: the robots' model's messages, or a change of tab.
+pub enum AppMsg {
+    /// For the robots' model.
+    Page(Msg),
+    /// Show a tab.
+    Tab(Tab),
+}
+
+impl From<Msg> for AppMsg {
+    fn from(m: Msg) -> AppMsg {
+        AppMsg::Page(m)
+    }
+}
+
 /// Milliseconds between animation frames.
 const FRAME_MS: u32 = 450;
 
@@ -50,6 +76,7 @@ pub struct App {
     model: Model,
     backend: Backend,
     timer: Option<Interval>,
+    tab: Tab,
 }
 
 fn worker_backend(link: &yew::html::Scope<App>) -> Backend {
@@ -106,7 +133,9 @@ impl App {
         for effect in effects {
             match effect {
                 Effect::Send(request) => self.send(link, request),
-                Effect::SetUrl(text) => set_fragment(&text),
+                // The address bar holds the shown tab's link.
+                Effect::SetUrl(text) if self.tab == Tab::Robots => set_fragment(&text),
+                Effect::SetUrl(_) => {}
                 Effect::Download { name, text } => {
                     if let Err(e) = download(&name, &text) {
                         self.model.notice =
@@ -124,7 +153,7 @@ impl App {
 }
 
 impl Component for App {
-    type Message = Msg;
+    type Message = AppMsg;
     type Properties = AppProps;
 
     fn create(ctx: &Context<Self>) -> Self {
@@ -132,13 +161,29 @@ impl Component for App {
             EngineKind::Worker => worker_backend(ctx.link()),
             EngineKind::Inline => Backend::Inline(Rc::new(RefCell::new(Engine::default()))),
         };
-        let (model, effects) = Model::from_fragment(&ctx.props().fragment);
-        let mut app = App { model, backend, timer: None };
+        let fragment = ctx.props().fragment.trim_start_matches('#');
+        // A playground link opens the playground; the robots' page then opens on its default.
+        let tab = if is_playground(fragment) { Tab::Playground } else { Tab::Robots };
+        let (model, effects) = Model::from_fragment(if tab == Tab::Robots { fragment } else { "" });
+        let mut app = App { model, backend, timer: None, tab };
         app.apply(ctx.link(), effects);
         app
     }
 
     fn update(&mut self, ctx: &Context<Self>, msg: Self::Message) -> bool {
+        let msg = match msg {
+            AppMsg::Page(m) => m,
+            AppMsg::Tab(tab) => {
+                if tab != self.tab {
+                    self.tab = tab;
+                    set_fragment(&match tab {
+                        Tab::Robots => self.model.scenario.encode(),
+                        Tab::Playground => PREFIX.to_string(),
+                    });
+                }
+                return true;
+            }
+        };
         // For the end-to-end test: "interactive" once the worker has the world (the map is
         // drawn, the menus and tabs answer; the page stays busy, so stepping and editing wait,
         // while a link's steps are replayed), and "loaded" when those are planned too. The first
@@ -157,11 +202,35 @@ impl Component for App {
     }
 
     fn view(&self, ctx: &Context<Self>) -> Html {
-        view::page(&self.model, ctx.link())
+        let link = ctx.link();
+        let tab = |t: Tab, id: &'static str, panel: &'static str, name: &'static str| {
+            html! {
+                <button role="tab" id={id} aria-controls={panel} aria-selected={(self.tab == t).to_string()}
+                    class={classes!("tab", (self.tab == t).then_some("active"))}
+                    onclick={link.callback(move |_| AppMsg::Tab(t))}>{ name }</button>
+            }
+        };
+        let engine = ctx.props().engine;
+        let fragment = ctx.props().fragment.clone();
+        html! {
+            <>
+                <nav class="tabs" role="tablist" aria-label="Courtesy">
+                    { tab(Tab::Robots, "tab-robots", "robots-panel", "Robots and lessons") }
+                    { tab(Tab::Playground, "tab-playground", "playground-panel", "PDDL playground") }
+                </nav>
+                <div id="robots-panel" role="tabpanel" aria-labelledby="tab-robots" hidden={self.tab != Tab::Robots}>
+                    { view::page(&self.model, link) }
+                </div>
+                <div id="playground-panel" role="tabpanel" aria-labelledby="tab-playground" hidden={self.tab != Tab::Playground}>
+                    <Playground {engine} {fragment} active={self.tab == Tab::Playground}/>
+                </div>
+            </>
+        }
     }
 }
 
-fn set_fragment(text: &str) {
+/// Puts `text` in the address bar's fragment, without a new history entry.
+pub(crate) fn set_fragment(text: &str) {
     let Some(window) = web_sys::window() else { return };
     if let Ok(history) = window.history() {
         // A page whose URL cannot change (e.g. a test frame) still works; only the link is stale.
@@ -169,7 +238,8 @@ fn set_fragment(text: &str) {
     }
 }
 
-fn download(name: &str, text: &str) -> Result<(), String> {
+/// Offers `text` as a file named `name`.
+pub(crate) fn download(name: &str, text: &str) -> Result<(), String> {
     let e = |e: JsValue| format!("{e:?}");
     let document = gloo::utils::document();
     let parts = js_sys::Array::of1(&JsValue::from_str(text));

@@ -49,6 +49,20 @@ pub struct Line {
     pub text: String,
     /// Bold (the fixture's name).
     pub bold: bool,
+    /// Led by an object's glyph ([`ICON`] ems wide).
+    pub icon: bool,
+}
+
+impl Line {
+    /// A plain line.
+    pub fn plain(text: impl Into<String>) -> Line {
+        Line { text: text.into(), bold: false, icon: false }
+    }
+
+    /// An object's line, led by its glyph.
+    pub fn object(text: impl Into<String>) -> Line {
+        Line { text: text.into(), bold: false, icon: true }
+    }
 }
 
 /// A fixture's label block to place.
@@ -101,6 +115,8 @@ pub struct Placement {
     pub rect: Rect,
 }
 
+/// The width an object's glyph and the space after it take, in ems of its line's font.
+pub const ICON: f64 = 1.1;
 /// Text size of a label line at scale 1, metres.
 pub const FONT: f64 = 0.18;
 /// Line spacing at scale 1, metres.
@@ -120,7 +136,7 @@ const SCALES: [f64; 3] = [1.0, 0.85, 0.7];
 /// 0.55 em a character, bold 0.6).
 pub fn text_width(line: &Line, font: f64) -> f64 {
     let per = if line.bold { 0.64 } else { 0.6 };
-    line.text.chars().count() as f64 * font * per
+    line.text.chars().count() as f64 * font * per + if line.icon { ICON * font } else { 0.0 }
 }
 
 fn size(block: &Block, scale: f64) -> (f64, f64) {
@@ -153,18 +169,24 @@ fn spots(x: f64, y: f64, h: f64) -> Vec<(Anchor, f64, f64)> {
     out
 }
 
-fn rect_of(anchor: Anchor, x: f64, top: f64, w: f64, h: f64) -> Rect {
-    let x0 = match anchor {
+/// Where a line `w` wide that hangs from `x` by `anchor` starts.
+pub fn line_start(anchor: Anchor, x: f64, w: f64) -> f64 {
+    match anchor {
         Anchor::Start => x,
         Anchor::Middle => x - w / 2.0,
         Anchor::End => x - w,
-    };
+    }
+}
+
+fn rect_of(anchor: Anchor, x: f64, top: f64, w: f64, h: f64) -> Rect {
+    let x0 = line_start(anchor, x, w);
     Rect { x0, y0: top, x1: x0 + w, y1: top + h }
 }
 
 /// Places every block (in their order in the answer) clear of `obstacles` and of each other.
-/// Largest first; a block that found no clear spot goes first in the next round, up to a few
-/// rounds, and the round with the fewest such blocks is kept.
+/// Largest first; a block that found no clear spot is mended if moving one block in its way
+/// clears a spot for it ([`repair`]), else goes first in the next round, up to a few rounds,
+/// and the round with the fewest such blocks is kept.
 pub fn place(blocks: &[Block], obstacles: &[Rect]) -> Vec<Placement> {
     let mut order: Vec<usize> = (0..blocks.len()).collect();
     order.sort_by(|&a, &b| {
@@ -174,7 +196,8 @@ pub fn place(blocks: &[Block], obstacles: &[Rect]) -> Vec<Placement> {
     });
     let mut best: Option<(usize, Vec<Placement>)> = None;
     for _round in 0..4 {
-        let (placed, failed) = place_in(blocks, obstacles, &order);
+        let (mut placed, failed) = place_in(blocks, obstacles, &order);
+        let failed = repair(blocks, obstacles, &mut placed, failed);
         let better = best.as_ref().is_none_or(|(n, _)| failed.len() < *n);
         let done = failed.is_empty();
         if better {
@@ -227,6 +250,59 @@ fn place_in(blocks: &[Block], obstacles: &[Rect], order: &[usize]) -> (Vec<Place
     (out.into_iter().map(|p| p.expect("every block is placed")).collect(), failed)
 }
 
+/// Every placement of `b` tried, largest size first.
+fn candidates(b: &Block) -> impl Iterator<Item = Placement> + '_ {
+    SCALES.iter().flat_map(move |&scale| {
+        let (w, h) = size(b, scale);
+        spots(b.x, b.y, h).into_iter().map(move |(anchor, x, top)| Placement {
+            x,
+            anchor,
+            baseline: top + 0.8 * FONT * scale,
+            scale,
+            rect: rect_of(anchor, x, top, w, h),
+        })
+    })
+}
+
+/// The part of `room` a block may take: clear of its walls.
+fn inner(room: &Rect) -> Rect {
+    Rect { x0: room.x0 + WALL, y0: room.y0 + WALL, x1: room.x1 - WALL, y1: room.y1 - WALL }
+}
+
+/// Whether `r` lies in `room` and keeps [`GAP`] from everything `taken`.
+fn clear(r: &Rect, room: &Rect, taken: &[Rect]) -> bool {
+    r.inside(room) && taken.iter().all(|t| t.overlap(&r.grown(GAP)) <= 1e-9)
+}
+
+/// Mends each block of `failed` where one other block alone stands in the way of a spot of
+/// its, and that block has another clear spot: both move. Returns the blocks still not clear.
+/// (Two crowded fixtures side by side by a wall: the greedy pass gives the first the spot
+/// both want.)
+fn repair(blocks: &[Block], obstacles: &[Rect], placed: &mut [Placement], failed: Vec<usize>) -> Vec<usize> {
+    let mut fixed: Vec<Rect> = obstacles.to_vec();
+    fixed.extend(blocks.iter().map(|b| fixture_rect(b.x, b.y)));
+    let mut still = Vec::new();
+    'failed: for f in failed {
+        let room_f = inner(&blocks[f].room);
+        for spot in candidates(&blocks[f]).filter(|c| clear(&c.rect, &room_f, &fixed)) {
+            let mut blockers =
+                (0..placed.len()).filter(|&j| j != f && placed[j].rect.overlap(&spot.rect.grown(GAP)) > 1e-9);
+            let (Some(j), None) = (blockers.next(), blockers.next()) else { continue };
+            let mut taken = fixed.clone();
+            taken.extend((0..placed.len()).filter(|&k| k != f && k != j).map(|k| placed[k].rect));
+            taken.push(spot.rect);
+            let room_j = inner(&blocks[j].room);
+            if let Some(moved) = candidates(&blocks[j]).find(|c| clear(&c.rect, &room_j, &taken)) {
+                placed[f] = spot;
+                placed[j] = moved;
+                continue 'failed;
+            }
+        }
+        still.push(f);
+    }
+    still
+}
+
 /// A fixture's square (blocks keep [`GAP`] from it, as from everything).
 pub fn fixture_rect(x: f64, y: f64) -> Rect {
     Rect { x0: x - FIXTURE_HALF, y0: y - FIXTURE_HALF, x1: x + FIXTURE_HALF, y1: y + FIXTURE_HALF }
@@ -234,7 +310,7 @@ pub fn fixture_rect(x: f64, y: f64) -> Rect {
 
 /// The estimated box of a room's name written at (`x`, `baseline`) in `font` metres.
 pub fn text_rect(text: &str, x: f64, baseline: f64, font: f64) -> Rect {
-    let w = text_width(&Line { text: text.into(), bold: false }, font);
+    let w = text_width(&Line::plain(text), font);
     Rect { x0: x, y0: baseline - 0.8 * font, x1: x + w, y1: baseline + 0.25 * font }
 }
 
@@ -275,11 +351,11 @@ pub fn blocks(world: &World, scene: &Scene, dragged: Option<(&str, Point)>) -> (
                 _ => f.pos,
             };
             let open = if scene.open.contains(&f.name) { " (open)" } else { "" };
-            let mut lines = vec![Line { text: format!("{}{open}", f.name), bold: true }];
+            let mut lines = vec![Line { text: format!("{}{open}", f.name), bold: true, icon: false }];
             let objects = scene.objects_at.get(&f.name).into_iter().flatten();
-            lines.extend(objects.map(|o| Line { text: object_line(o), bold: false }));
+            lines.extend(objects.map(|o| Line::object(object_line(o))));
             let robots = scene.robots_at.get(&f.name).into_iter().flatten();
-            lines.extend(robots.map(|r| Line { text: format!("● {}", robot_line(r)), bold: false }));
+            lines.extend(robots.map(|r| Line::plain(format!("● {}", robot_line(r)))));
             let room = rooms.get(f.room).copied().unwrap_or(Rect { x0: -1e3, y0: -1e3, x1: 1e3, y1: 1e3 });
             Block { x: pos.x, y: pos.y, room, lines }
         })
@@ -338,7 +414,7 @@ mod tests {
     #[test]
     fn a_crowded_fixture_shrinks_its_block_and_a_hopeless_one_overlaps_least() {
         let room = Rect { x0: 0.0, y0: 0.0, x1: 3.0, y1: 3.0 };
-        let line = |t: &str| Line { text: t.into(), bold: false };
+        let line = |t: &str| Line::object(t);
         let block = |n: usize| Block {
             x: 1.5,
             y: 1.5,

@@ -66,6 +66,25 @@ pub fn worker_handle(message: JsValue) {
     ENGINE.with(|engine| engine.borrow_mut().handle(request, &mut |r| post(&r)));
 }
 
+/// Answers one request of the PDDL playground's own worker (`worker.js?playground`), posting progress
+/// as the search goes and then the answer.
+#[wasm_bindgen]
+pub fn playground_handle(message: JsValue) {
+    use crate::playground::{handle, PlayRequest, PlayResponse};
+    fn post_play(r: PlayResponse) {
+        let scope: web_sys::DedicatedWorkerGlobalScope = js_sys::global().unchecked_into();
+        let value = serde_wasm_bindgen::to_value(&r)
+            .unwrap_or_else(|e| JsValue::from_str(&format!("the playground's answer did not encode: {e}")));
+        let _ = scope.post_message(&value);
+    }
+    match serde_wasm_bindgen::from_value::<PlayRequest>(message) {
+        Ok(request) => handle(request, std::rc::Rc::new(post_play)),
+        Err(e) => post_play(PlayResponse::Failed {
+            error: format!("the page sent a request the playground cannot read: {e}"),
+        }),
+    }
+}
+
 /// Each robot's model of a `kind` world, fetched side by side from beside the page.
 async fn fetch_models(kind: WorldKind, robots: &[String]) -> FetchedModels {
     let scope: web_sys::WorkerGlobalScope = js_sys::global().unchecked_into();

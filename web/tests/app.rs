@@ -232,3 +232,75 @@ async fn the_home_steps_at_random_and_the_last_plan_plays_on_the_map() {
     }
     panic!("the animation did not end: {}", text(&host, "#map-caption"));
 }
+
+/// Types `value` into the text area `css` as a user would (an `input` event).
+fn type_into(host: &Element, css: &str, value: &str) {
+    let t: web_sys::HtmlTextAreaElement = find(host, css).unchecked_into();
+    t.set_value(value);
+    let init = web_sys::EventInit::new();
+    init.set_bubbles(true);
+    t.dispatch_event(&web_sys::Event::new_with_event_init_dict("input", &init).unwrap()).unwrap();
+}
+
+/// Waits (up to a minute) for `css` to exist on the page.
+async fn appears(host: &Element, css: &str) -> Element {
+    for _ in 0..3000 {
+        TimeoutFuture::new(20).await;
+        if let Ok(Some(e)) = host.query_selector(css) {
+            return e;
+        }
+    }
+    panic!("`{css}` never appeared");
+}
+
+#[wasm_bindgen_test]
+async fn the_playground_plans_steps_validates_and_locates_errors() {
+    // A playground link opens the playground tab.
+    let host = mount("play").await;
+    assert_eq!(find(&host, "#tab-playground").get_attribute("aria-selected").as_deref(), Some("true"));
+    assert!(find(&host, "#robots-panel").has_attribute("hidden"));
+    // The first example is gripper's problem 1: the CLI's plan for it is the golden file.
+    click(&host, "#play-run");
+    let result = appears(&host, "#play-result[data-outcome=plan]").await;
+    let golden = include_str!("../../tests/fixtures/golden/gripper-prob01.plan");
+    assert_eq!(result.get_attribute("data-cost").as_deref(), Some("11"));
+    assert_eq!(
+        host.query_selector_all("#play-steps tbody tr").unwrap().length() as usize,
+        golden.lines().count() - 1
+    );
+    // Stepping through: the first step adds what it carries.
+    click(&host, "#play-next");
+    settle_render().await;
+    assert_eq!(find(&host, "#play-at").get_attribute("data-step").as_deref(), Some("1"));
+    assert_eq!(text(&host, "#play-state li.added"), "(carry ball4 left) (just added)");
+    // The found plan validates; a plan with a bad step says which and why.
+    click(&host, "#play-use");
+    settle_render().await;
+    click(&host, "#play-validate");
+    let v = appears(&host, "#play-validation").await;
+    assert_eq!(v.get_attribute("data-valid").as_deref(), Some("true"), "{:?}", v.text_content());
+    type_into(&host, "#play-plan", "(pick ball4 rooma left)\n(drop ball4 roomb left)\n");
+    settle_render().await;
+    click(&host, "#play-validate");
+    let v = appears(&host, "#play-validation[data-valid=false]").await;
+    assert_eq!(v.get_attribute("data-step").as_deref(), Some("2"), "{:?}", v.text_content());
+    // A malformed domain: the error names its place and the editor underlines its text.
+    type_into(&host, "#play-domain", include_str!("../../tests/fixtures/broken/wrong-arity.pddl"));
+    settle_render().await;
+    click(&host, "#play-run");
+    let e = appears(&host, ".play-error[data-which=domain]").await;
+    assert_eq!(
+        (e.get_attribute("data-line").as_deref(), e.get_attribute("data-column").as_deref()),
+        (Some("6"), Some("60"))
+    );
+    assert_eq!(text(&host, ".editor mark.error-span"), "(at ?i)");
+    // Editing the text takes the stale underline away.
+    type_into(&host, "#play-domain", include_str!("../../tests/ipc/gripper/domain.pddl"));
+    settle_render().await;
+    assert!(host.query_selector("mark.error-span").unwrap().is_none());
+    // Back to the robots: their page is there, untouched.
+    click(&host, "#tab-robots");
+    settle_render().await;
+    assert!(!find(&host, "#robots-panel").has_attribute("hidden"));
+    idle(&host, None).await;
+}

@@ -59,7 +59,7 @@ fn start_driver() -> Result<(Driver, u16), String> {
 /// (the URL changes in the same update as "busy"; the page is drawn a moment later).
 const READY: &str = "const m = document.querySelector('.courtesy'); const t = document.getElementById('scenario-text'); \
     return !!m && !!t && m.dataset.busy === 'false' && t.value === decodeURIComponent(location.hash.slice(1));";
-const SET_VALUE: &str = "const e = document.querySelector(arguments[0]); if (!e) return false; \
+pub(crate) const SET_VALUE: &str = "const e = document.querySelector(arguments[0]); if (!e) return false; \
     e.value = arguments[1]; e.dispatchEvent(new Event('change', { bubbles: true })); return true;";
 const TIMES: &str = "const steps = p => [...document.querySelectorAll(`.policy[data-policy=${p}] li.step`)] \
     .sort((a, b) => a.dataset.step - b.dataset.step); \
@@ -79,7 +79,7 @@ const UNNAMED: &str = "const words = l => { if (!l) return ''; const c = l.clone
     .slice(0, 8).map(e => e.outerHTML.slice(0, 80));";
 
 /// Checks that every control on the page has an accessible name.
-fn all_named(b: &Browser, what: &str) -> Result<(), String> {
+pub(crate) fn all_named(b: &Browser, what: &str) -> Result<(), String> {
     let unnamed = b.eval(UNNAMED, json!([]))?;
     check(unnamed == json!([]), format!("{what}: controls without an accessible name: {unnamed}"))
 }
@@ -87,8 +87,8 @@ fn all_named(b: &Browser, what: &str) -> Result<(), String> {
 /// The map's labels (fixtures' names, objects, robots, rooms' names) that overlap another or
 /// cross a wall (lie in no room whole), by their boxes as Chromium drew them.
 const LABELS: &str = "const rooms = [...document.querySelectorAll('#map .room rect')].map(r => r.getBoundingClientRect()); \
-    const labels = [...document.querySelectorAll('#map text.label, #map text.room-name')] \
-      .map(t => ({ t: t.textContent.trim(), r: t.getBoundingClientRect() })); \
+    const labels = [...document.querySelectorAll('#map text.label, #map text.room-name, #map g.glyph')] \
+      .map(t => ({ t: t.dataset.glyph ? 'glyph of ' + t.dataset.glyph : t.textContent.trim(), r: t.getBoundingClientRect() })); \
     const inside = (a, b) => a.left >= b.left - 0.5 && a.right <= b.right + 0.5 && a.top >= b.top - 0.5 && a.bottom <= b.bottom + 0.5; \
     const apart = (a, b) => Math.min(a.right, b.right) - Math.max(a.left, b.left) <= 0.5 || Math.min(a.bottom, b.bottom) - Math.max(a.top, b.top) <= 0.5; \
     const overlapping = []; \
@@ -96,12 +96,27 @@ const LABELS: &str = "const rooms = [...document.querySelectorAll('#map .room re
       if (!apart(labels[i].r, labels[j].r)) overlapping.push(labels[i].t + ' / ' + labels[j].t); \
     return { labels: labels.length, crossing: labels.filter(l => !rooms.some(r => inside(l.r, r))).map(l => l.t), overlapping };";
 
+/// The map's objects drawn by class: objects listed, glyphs drawn, and the glyphs without a
+/// class or not just before their object's line.
+const GLYPHS: &str = "const out = { objects: 0, glyphs: 0, classless: [], astray: [] }; \
+    for (const t of document.querySelectorAll('#map text.object')) { out.objects += 1; \
+      const g = t.previousElementSibling; if (!g || !g.classList.contains('glyph')) continue; out.glyphs += 1; \
+      const icon = g.querySelector('.icon'); if (!icon || !icon.dataset.class) out.classless.push(t.dataset.object); \
+      const a = g.getBoundingClientRect(), b = t.getBoundingClientRect(); \
+      if (a.right > b.left + 0.5 || a.bottom < b.top || a.top > b.bottom) out.astray.push(t.dataset.object); } \
+    return out;";
+
 /// Checks that no label on the map overlaps another or crosses a wall; returns how many there are.
 fn labels_clear(b: &Browser, what: &str) -> Result<u64, String> {
     let v = b.eval(LABELS, json!([]))?;
     check(
         v["crossing"] == json!([]) && v["overlapping"] == json!([]),
         format!("{what}: labels crossing a wall {}, overlapping {}", v["crossing"], v["overlapping"]),
+    )?;
+    let g = b.eval(GLYPHS, json!([]))?;
+    check(
+        g["objects"] == g["glyphs"] && g["classless"] == json!([]) && g["astray"] == json!([]),
+        format!("{what}: objects not drawn by class beside their names: {g}"),
     )?;
     Ok(v["labels"].as_u64().unwrap_or(0))
 }
@@ -113,7 +128,7 @@ fn hash(b: &Browser) -> Result<String, String> {
         .to_string())
 }
 
-fn text(b: &Browser, css: &str) -> Result<String, String> {
+pub(crate) fn text(b: &Browser, css: &str) -> Result<String, String> {
     let v = b.eval(
         "const e = document.querySelector(arguments[0]); return e ? e.textContent : null;",
         json!([css]),
@@ -122,7 +137,7 @@ fn text(b: &Browser, css: &str) -> Result<String, String> {
 }
 
 /// Waits until the text of `css` contains `needle`; returns the text.
-fn wait_text(b: &Browser, css: &str, needle: &str) -> Result<String, String> {
+pub(crate) fn wait_text(b: &Browser, css: &str, needle: &str) -> Result<String, String> {
     let script =
         "const e = document.querySelector(arguments[0]); return !!e && e.textContent.includes(arguments[1]);";
     let start = Instant::now();
@@ -138,7 +153,7 @@ fn wait_text(b: &Browser, css: &str, needle: &str) -> Result<String, String> {
     }
 }
 
-fn check(cond: bool, what: impl Into<String>) -> Result<(), String> {
+pub(crate) fn check(cond: bool, what: impl Into<String>) -> Result<(), String> {
     if cond {
         Ok(())
     } else {
@@ -183,18 +198,22 @@ pub struct Cli {
     pub binary: Option<PathBuf>,
 }
 
-/// The CLI's `simulate --scenario … --json` answer.
-fn cli_json(cli: &Cli, scenario: &str) -> Result<Value, String> {
-    let args = ["simulate", "--scenario", scenario, "--json"];
-    let out = match &cli.binary {
-        Some(exe) => Command::new(exe).args(args).output(),
+/// Runs the CLI with `args` from the workspace root.
+pub(crate) fn cli_output(cli: &Cli, args: &[&str]) -> Result<std::process::Output, String> {
+    match &cli.binary {
+        Some(exe) => Command::new(exe).current_dir(&cli.root).args(args).output(),
         None => Command::new(env!("CARGO"))
             .current_dir(&cli.root)
             .args(["run", "--quiet", "--package", "courtesy", "--"])
             .args(args)
             .output(),
     }
-    .map_err(|e| format!("could not run the CLI: {e}"))?;
+    .map_err(|e| format!("could not run the CLI: {e}"))
+}
+
+/// The CLI's `simulate --scenario … --json` answer.
+fn cli_json(cli: &Cli, scenario: &str) -> Result<Value, String> {
+    let out = cli_output(cli, &["simulate", "--scenario", scenario, "--json"])?;
     check(
         out.status.success(),
         format!("the CLI failed on `{scenario}`: {}", String::from_utf8_lossy(&out.stderr)),
@@ -261,7 +280,7 @@ fn same_costs(page: &[Vec<f64>], cli: &[Vec<f64>]) -> Result<(), String> {
     Ok(())
 }
 
-fn save(shots: &Path, name: &str, png: Vec<u8>) -> Result<(), String> {
+pub(crate) fn save(shots: &Path, name: &str, png: Vec<u8>) -> Result<(), String> {
     std::fs::create_dir_all(shots).map_err(|e| e.to_string())?;
     let p = shots.join(name);
     std::fs::write(&p, png).map_err(|e| format!("{}: {e}", p.display()))?;
@@ -485,8 +504,10 @@ fn scenario(cli: &Cli, b: &Browser, base: &str, shots: &Path) -> Result<Value, S
     );
 
     let widths = widths(b, base, shots)?;
+    let playground = crate::e2e_playground::run(cli, b, base, shots)?;
 
     Ok(json!({
+        "playground": playground,
         "widths": widths,
         "labels_after_five_steps": labels,
         "timed_scenario": timed_link,

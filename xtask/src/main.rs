@@ -12,6 +12,7 @@
 
 mod dist;
 mod e2e;
+mod e2e_playground;
 mod serve;
 mod webdriver;
 

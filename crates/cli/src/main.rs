@@ -81,7 +81,7 @@ pub struct SearchArgs {
     #[arg(long, default_value = "ff")]
     pub heuristic: HeuristicKind,
     /// Give up after this many expansions (at least 1).
-    #[arg(long, default_value_t = 5_000_000, value_parser = clap::value_parser!(u64).range(1..))]
+    #[arg(long, default_value_t = courtesy_planner::search::ONE_TASK_MAX_EXPANSIONS, value_parser = clap::value_parser!(u64).range(1..))]
     pub max_expansions: u64,
     /// Refuse to ground more than this many reachable action instances (operators): an action
     /// with many parameters over many objects would otherwise fill the memory.
@@ -92,7 +92,7 @@ pub struct SearchArgs {
     #[arg(long, default_value_t = courtesy_planner::search::DEFAULT_MAX_MEMORY >> 20, value_parser = clap::value_parser!(u64).range(1..=1 << 24))]
     pub max_memory_mb: u64,
     /// Give up after this many seconds (for `plan`: reading, grounding and search together).
-    #[arg(long, default_value_t = 300.0, value_parser = parse_seconds)]
+    #[arg(long, default_value_t = courtesy_planner::search::ONE_TASK_TIME_LIMIT_S, value_parser = parse_seconds)]
     pub time_limit: f64,
 }
 

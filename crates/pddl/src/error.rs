@@ -56,6 +56,14 @@ pub struct ErrorDetails {
     width: usize,
 }
 
+impl ErrorDetails {
+    /// How many characters of the line, from `column`, the offending text covers (at least 1):
+    /// what an editor underlines.
+    pub fn width(&self) -> usize {
+        self.width
+    }
+}
+
 impl PddlError {
     /// An error of `kind` at `span` of `source`.
     pub fn at(source: &Source, span: Span, kind: ErrorKind, message: impl Into<String>) -> Self {

@@ -45,6 +45,6 @@ pub use grounded::{GoalError, Grounded};
 pub use heuristic::HeuristicKind;
 pub use mutex::Mutexes;
 pub use pair_reachability::PairReachability;
-pub use search::{Algorithm, Limit, Outcome, Plan, SearchOptions, SearchResult, SearchStats};
+pub use search::{Algorithm, Limit, Outcome, Plan, Progress, SearchOptions, SearchResult, SearchStats};
 pub use state::State;
 pub use task::{ConditionalEffect, Conjunction, Cost, FactId, Goal, OpId, Operator, Task};

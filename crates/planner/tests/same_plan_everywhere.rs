@@ -5,7 +5,10 @@
 
 use courtesy_pddl::{parse_domain, parse_problem, Source};
 use courtesy_planner::plan::write_plan;
-use courtesy_planner::{Grounded, Outcome, SearchOptions};
+use courtesy_planner::search::ONE_TASK_MAX_EXPANSIONS;
+use courtesy_planner::{Grounded, Outcome, Progress, SearchOptions, SearchStats};
+use std::cell::RefCell;
+use std::rc::Rc;
 use wasm_bindgen_test::*;
 
 wasm_bindgen_test_configure!(run_in_browser);
@@ -15,7 +18,7 @@ fn plan_text(domain: &str, problem: &str) -> String {
     let p = parse_problem(&Source::new("problem", problem), &d).unwrap();
     let g = Grounded::new(d, p).unwrap();
     // The CLI's defaults, so the golden files are what `courtesy plan --out` writes.
-    let options = SearchOptions { max_expansions: 5_000_000, ..SearchOptions::default() };
+    let options = SearchOptions { max_expansions: ONE_TASK_MAX_EXPANSIONS, ..SearchOptions::default() };
     let Outcome::Solved(plan) = g.search(g.init(), g.goal(), &options).outcome else { panic!("not solved") };
     write_plan(&plan.names(g.task()), plan.cost, g.task().has_costs)
 }
@@ -50,4 +53,28 @@ fn miconic_adl_with_quantifiers_and_conditional_effects() {
 fn elevators_with_action_costs() {
     let plan = plan_text(ipc!("elevators-opt08-strips/domain.pddl"), ipc!("elevators-opt08-strips/p01.pddl"));
     assert_eq!(plan, golden!("elevators-p01"));
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn a_watched_search_is_told_its_counters_and_finds_the_same_plan() {
+    let d = parse_domain(&Source::new("domain", ipc!("gripper/domain.pddl"))).unwrap();
+    let p = parse_problem(&Source::new("problem", ipc!("gripper/prob03.pddl")), &d).unwrap();
+    let g = Grounded::new(d, p).unwrap();
+    // Blind search, so that it expands enough states to be told several times.
+    let options =
+        SearchOptions { heuristic: courtesy_planner::HeuristicKind::Blind, ..SearchOptions::default() };
+    let told: Rc<RefCell<Vec<SearchStats>>> = Rc::default();
+    let sink = told.clone();
+    let watched = SearchOptions {
+        progress: Some(Progress(Rc::new(move |s: &SearchStats| sink.borrow_mut().push(*s)))),
+        ..options.clone()
+    };
+    let plain = g.search(g.init(), g.goal(), &options);
+    let seen = g.search(g.init(), g.goal(), &watched);
+    assert_eq!(seen.outcome, plain.outcome);
+    assert_eq!(seen.stats.expanded, plain.stats.expanded);
+    let told = told.borrow();
+    assert!(told.len() >= 2, "told {} times in {} expansions", told.len(), seen.stats.expanded);
+    assert!(told.windows(2).all(|w| w[0].expanded <= w[1].expanded && w[0].search_ms <= w[1].search_ms));
+    assert!(told.last().unwrap().expanded <= seen.stats.expanded);
 }

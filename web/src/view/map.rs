@@ -2,6 +2,7 @@
 //! to move it, double-click the floor to add one, click to select; with the map focused, the
 //! keyboard does the same (see the editor's hints).
 
+use super::icons;
 use crate::app::App;
 use crate::labels;
 use crate::model::{Model, Msg, Selection};
@@ -55,11 +56,14 @@ pub fn map(model: &Model, link: &Scope<App>, focus: &[String]) -> Html {
     let placed = labels::place(&blocks, &room_names);
     let vb = view_box(model, &placed);
     let world = &model.world;
-    let on_move = link.batch_callback(move |e: MouseEvent| metres(&e, vb).map(|(x, y)| Msg::DragMove(x, y)));
+    let class_of: std::collections::HashMap<&str, &str> =
+        world.objects.iter().map(|o| (o.name.as_str(), o.class.as_str())).collect();
+    let on_move =
+        link.batch_callback(move |e: MouseEvent| metres(&e, vb).map(|(x, y)| Msg::DragMove(x, y).into()));
     let dragging = model.drag.is_some();
-    let on_up = link.batch_callback(move |_: MouseEvent| dragging.then_some(Msg::DragEnd));
+    let on_up = link.batch_callback(move |_: MouseEvent| dragging.then_some(Msg::DragEnd.into()));
     let on_dbl =
-        link.batch_callback(move |e: MouseEvent| metres(&e, vb).map(|(x, y)| Msg::AddFixtureAt(x, y)));
+        link.batch_callback(move |e: MouseEvent| metres(&e, vb).map(|(x, y)| Msg::AddFixtureAt(x, y).into()));
     let on_key = link.callback(|e: KeyboardEvent| {
         if matches!(
             e.key().as_str(),
@@ -121,10 +125,19 @@ pub fn map(model: &Model, link: &Scope<App>, focus: &[String]) -> Html {
             let class = classes!(
                 "object", "label", dirty.then_some("dirty"), sel.then_some("selected"), focused.then_some("lesson-focus")
             );
-            html! {
-                <text x={tx.clone()} y={line_y(1 + i)} text-anchor={anchor}
-                    font-size={font.clone()} class={class} data-object={o.name.clone()} onmousedown={click}>{ labels::object_line(o) }</text>
-            }
+            // An object's line starts where its block's widest line could, with its glyph.
+            let line = labels::Line::object(labels::object_line(o));
+            let size = labels::FONT * at.scale;
+            let left = labels::line_start(at.anchor, at.x, labels::text_width(&line, size));
+            let baseline = at.baseline + labels::LINE * at.scale * (1 + i) as f64;
+            let kind = class_of.get(o.name.as_str()).copied().unwrap_or("");
+            html! { <>
+                <g class="glyph" data-glyph={o.name.clone()} pointer-events="none">
+                    { icons::object_icon(kind, &o.flags, left, baseline - 0.78 * size, 0.85 * size) }
+                </g>
+                <text x={(left + labels::ICON * size).to_string()} y={baseline.to_string()} text-anchor="start"
+                    font-size={font.clone()} class={class} data-object={o.name.clone()} onmousedown={click}>{ line.text }</text>
+            </> }
         });
         let robots = scene.robots_at.get(&f.name).cloned().unwrap_or_default();
         let robots = robots.iter().enumerate().map(|(k, r)| {
@@ -183,6 +196,16 @@ pub fn legend(model: &Model) -> Html {
     let robots = model.world.robot_ids().into_iter().enumerate().map(|(i, id)| {
         html! { <span class="key"><svg width="12" height="12" aria-hidden="true"><circle cx="6" cy="6" r="5" fill={ROBOT_COLOURS[i % 4]} /></svg>{ format!(" {id}") }</span> }
     });
+    let mut kinds: Vec<&str> = model.world.objects.iter().map(|o| o.class.as_str()).collect();
+    kinds.sort_unstable();
+    kinds.dedup();
+    let kinds = kinds.into_iter().map(|k| {
+        html! { <span class="key" data-class={k.to_string()}>{ icons::legend_icon(k, &[], 14) }{ format!(" {k}") }</span> }
+    });
+    let state = |flag: &str, words: &'static str| {
+        let kind = model.world.objects.first().map_or("", |o| o.class.as_str());
+        html! { <span class="key">{ icons::legend_icon(kind, &[flag.to_string()], 14) }{ words }</span> }
+    };
     let swatch = |fill: &'static str, dash: bool| {
         html! { <svg width="14" height="14" aria-hidden="true"><rect x="1" y="1" width="12" height="12" rx="2" fill={fill} stroke="#555"
         stroke-dasharray={if dash { "3 2" } else { "none" }} /></svg> }
@@ -192,7 +215,12 @@ pub fn legend(model: &Model) -> Html {
             <span class="key">{ swatch("#c7d9e8", false) }{ " fixture" }</span>
             <span class="key">{ swatch("#d9c7a5", false) }{ " high fixture (out of a short robot's reach)" }</span>
             <span class="key">{ swatch("#ffffff", true) }{ " open" }</span>
-            <span class="key"><span class="dirty">{ "name (dirty, …)" }</span>{ " an object and its states (red: dirty)" }</span>
+            { for kinds }
+            { state("dirty", " dirty") }
+            { state("cooked", " cooked") }
+            { state("contains-", " holding food") }
+            { state("empty", " empty") }
+            <span class="key"><span class="dirty">{ "name (dirty, …)" }</span>{ " an object's states in words (red: dirty)" }</span>
             <span class="key"><span class="focus">{ "name" }</span>{ " the lesson's highlight" }</span>
             <span class="key">{ "● robot, where it stands:" }</span>
             { for robots }

@@ -3,6 +3,7 @@
 //! and export. Each part is a function of the model; user actions become [`Msg`]s.
 
 mod chart;
+mod icons;
 mod map;
 mod panels;
 

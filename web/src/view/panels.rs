@@ -68,8 +68,8 @@ pub fn lesson(model: &Model, link: &Scope<App>, shown: Option<&(usize, &Lesson, 
         html! { <option value={i.to_string()} selected={current == Some(i)}>{ format!("{}. {} ({})", i + 1, l.title, l.figure) }</option> }
     });
     // "Your own scenario" (disabled) only names a scenario that is no lesson.
-    let on_choose =
-        link.batch_callback(|e: Event| select_value(e).parse::<usize>().ok().map(Msg::OpenLesson));
+    let on_choose = link
+        .batch_callback(|e: Event| select_value(e).parse::<usize>().ok().map(|i| Msg::OpenLesson(i).into()));
     let menu = html! {
         <label>{ "Lessons " }
             <select id="lessons" onchange={on_choose} disabled={model.planning()}>

@@ -62,7 +62,33 @@ pub struct SearchOptions {
     /// Greedy searches often do better so when a few actions are far costlier than the rest;
     /// plan costs are still the real ones.
     pub unit_cost_heuristic: bool,
+    /// Told the counters now and then while the search runs, for a person watching a long one.
+    pub progress: Option<Progress>,
 }
+
+/// A callback told a running search's counters every [`PROGRESS_EVERY`] expansions and
+/// evaluations together (with `search_ms` so far). Searches behave the same with or without one.
+/// An `Rc`, as the page's worker needs (a search runs on one thread).
+#[derive(Clone)]
+pub struct Progress(pub std::rc::Rc<dyn Fn(&SearchStats)>);
+
+impl std::fmt::Debug for Progress {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("Progress(..)")
+    }
+}
+
+impl PartialEq for Progress {
+    fn eq(&self, other: &Progress) -> bool {
+        std::rc::Rc::ptr_eq(&self.0, &other.0)
+    }
+}
+
+/// How often a search tells its [`Progress`], in expansions and evaluations together: cheap
+/// beside the work between, which takes from a fraction of a millisecond on a small task to
+/// seconds where one evaluation takes a millisecond (a caller that reports to a person
+/// throttles by `search_ms`).
+pub const PROGRESS_EVERY: u64 = 2048;
 
 impl Default for SearchOptions {
     /// ff-astar, one million expansions, ten million states, 512 MiB of states, one minute.
@@ -76,9 +102,17 @@ impl Default for SearchOptions {
             time_limit: Some(Duration::from_secs(60)),
             weight: 1,
             unit_cost_heuristic: false,
+            progress: None,
         }
     }
 }
+
+/// The expansion budget of one task planned on its own (`courtesy plan`, the web page's PDDL
+/// playground): five times the default, since nothing else waits for it.
+pub const ONE_TASK_MAX_EXPANSIONS: u64 = 5_000_000;
+
+/// The time limit of one task planned on its own, seconds.
+pub const ONE_TASK_TIME_LIMIT_S: f64 = 300.0;
 
 /// [`SearchOptions::max_memory`]'s default: 512 MiB, so that a task at grounding's default
 /// bound (about 1.2 GB for two million operators) and its search stay under 2 GB together.
@@ -243,6 +277,8 @@ pub(crate) struct Limits {
     bytes_per_state: u64,
     deadline: Option<Instant>,
     ticks: u64,
+    start: Instant,
+    progress: Option<Progress>,
 }
 
 /// The clock is read every this many expansions and evaluations together: an evaluation of a
@@ -258,6 +294,8 @@ impl Limits {
             bytes_per_state: state_words as u64 * 8 + BYTES_PER_NODE,
             deadline: options.time_limit.map(|t| start + t),
             ticks: 0,
+            start,
+            progress: options.progress.clone(),
         }
     }
 
@@ -287,6 +325,10 @@ impl Limits {
         }
         // Read at the first tick too, so that a search given no time left stops at once.
         let read = self.ticks % CLOCK_EVERY == 0;
+        if let Some(progress) = self.progress.as_ref().filter(|_| self.ticks % PROGRESS_EVERY == 0) {
+            let stats = SearchStats { search_ms: self.start.elapsed().as_secs_f64() * 1e3, ..space.stats };
+            (progress.0)(&stats);
+        }
         self.ticks += 1;
         if read && self.deadline.is_some_and(|d| Instant::now() >= d) {
             return Some(Limit::Time);
