@@ -201,6 +201,16 @@ impl Component for App {
         true
     }
 
+    fn rendered(&mut self, _ctx: &Context<Self>, first_render: bool) {
+        // For the end-to-end test: the page is drawn and answers input (planning waits for the
+        // worker, which may still be loading).
+        if first_render {
+            if let Some(p) = web_sys::window().and_then(|w| w.performance()) {
+                let _ = p.mark("courtesy-rendered");
+            }
+        }
+    }
+
     fn view(&self, ctx: &Context<Self>) -> Html {
         let link = ctx.link();
         let tab = |t: Tab, id: &'static str, panel: &'static str, name: &'static str| {

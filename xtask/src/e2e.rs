@@ -322,12 +322,22 @@ fn scenario(cli: &Cli, b: &Browser, base: &str, shots: &Path) -> Result<Value, S
         json!([]),
     )?;
     let interactive_ms = interactive.as_f64().ok_or("the page never marked itself interactive")?;
+    let rendered = b.eval(
+        "const m = performance.getEntriesByName('courtesy-rendered')[0]; return m ? m.startTime : null;",
+        json!([]),
+    )?;
+    let rendered_ms = rendered.as_f64().ok_or("the page never marked itself drawn")?;
+    let wasm = b.eval(
+        "const m = performance.getEntriesByName('courtesy-wasm')[0]; return m ? m.startTime : null;",
+        json!([]),
+    )?;
+    let wasm_ms = wasm.as_f64().ok_or("the page never marked its module loaded")?;
     let loaded = b.eval(
         "const m = performance.getEntriesByName('courtesy-loaded')[0]; return m ? m.startTime : null;",
         json!([]),
     )?;
     let loaded_ms = loaded.as_f64().ok_or("the page never marked its first lesson planned")?;
-    eprintln!("e2e: interactive after {interactive_ms:.0} ms, the first lesson planned after {loaded_ms:.0} ms (seen by the driver after {seen_ms:.0} ms)");
+    eprintln!("e2e: module loaded after {wasm_ms:.0} ms, drawn after {rendered_ms:.0} ms, interactive (the worker has the world) after {interactive_ms:.0} ms, the first lesson planned after {loaded_ms:.0} ms (seen by the driver after {seen_ms:.0} ms)");
     let lessons = lessons(cli, b)?;
 
     // The default restaurant with all three robots, where the user builds a kitchen.
@@ -516,6 +526,8 @@ fn scenario(cli: &Cli, b: &Browser, base: &str, shots: &Path) -> Result<Value, S
         "step_ms_chromium": wasm_step,
         "chromium_over_native_courteous_time": ratio,
         "interactive_ms": interactive_ms,
+        "drawn_ms": rendered_ms,
+        "module_loaded_ms": wasm_ms,
         "first_lesson_planned_ms": loaded_ms,
         "lessons": lessons,
         "driver_saw_ready_ms": seen_ms,
