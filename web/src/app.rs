@@ -216,7 +216,7 @@ impl Component for App {
         let tab = |t: Tab, id: &'static str, panel: &'static str, name: &'static str| {
             html! {
                 <button role="tab" id={id} aria-controls={panel} aria-selected={(self.tab == t).to_string()}
-                    class={classes!("tab", (self.tab == t).then_some("active"))}
+                    class={classes!("page-tab", (self.tab == t).then_some("active"))}
                     onclick={link.callback(move |_| AppMsg::Tab(t))}>{ name }</button>
             }
         };
@@ -224,7 +224,7 @@ impl Component for App {
         let fragment = ctx.props().fragment.clone();
         html! {
             <>
-                <nav class="tabs" role="tablist" aria-label="Courtesy">
+                <nav class="page-tabs" role="tablist" aria-label="Courtesy">
                     { tab(Tab::Robots, "tab-robots", "robots-panel", "Robots and lessons") }
                     { tab(Tab::Playground, "tab-playground", "playground-panel", "PDDL playground") }
                 </nav>

@@ -2,8 +2,9 @@
 //! it): beside, above or below the fixture, inside its room, clear of every other block, every
 //! fixture and every room's name. Greedy, largest block first: each takes the first of a fixed
 //! list of spots that fits, at full size, then smaller; a block that fits nowhere takes the spot
-//! that overlaps least. Text widths are estimated from character counts (generously); the
-//! end-to-end test checks the real boxes in Chromium. Pure data in and out, tested natively.
+//! that overlaps least, unless moving the one block in its way makes room. Text widths are
+//! estimated from character counts (generously), an object's line with room for its glyph;
+//! the end-to-end test checks the real boxes in Chromium. Pure data in and out, tested natively.
 
 use crate::scene::{Scene, ShownObject, ShownRobot};
 use courtesy_core::world::layout::Point;
@@ -185,8 +186,8 @@ fn rect_of(anchor: Anchor, x: f64, top: f64, w: f64, h: f64) -> Rect {
 
 /// Places every block (in their order in the answer) clear of `obstacles` and of each other.
 /// Largest first; a block that found no clear spot is mended if moving one block in its way
-/// clears a spot for it ([`repair`]), else goes first in the next round, up to a few rounds,
-/// and the round with the fewest such blocks is kept.
+/// clears a spot for it, else goes first in the next round, up to a few rounds, and the round
+/// with the fewest such blocks is kept.
 pub fn place(blocks: &[Block], obstacles: &[Rect]) -> Vec<Placement> {
     let mut order: Vec<usize> = (0..blocks.len()).collect();
     order.sort_by(|&a, &b| {
@@ -274,33 +275,59 @@ fn clear(r: &Rect, room: &Rect, taken: &[Rect]) -> bool {
     r.inside(room) && taken.iter().all(|t| t.overlap(&r.grown(GAP)) <= 1e-9)
 }
 
-/// Mends each block of `failed` where one other block alone stands in the way of a spot of
-/// its, and that block has another clear spot: both move. Returns the blocks still not clear.
-/// (Two crowded fixtures side by side by a wall: the greedy pass gives the first the spot
-/// both want.)
+/// Mends each block of `failed`: it takes a spot of its that is now clear, or one that a single
+/// other block stands in the way of, that block moving to another clear spot. Returns those of
+/// `failed` (and of the blocks moved) still not clear. (Two crowded fixtures side by side by a
+/// wall: the greedy pass gives the first the spot both want.)
 fn repair(blocks: &[Block], obstacles: &[Rect], placed: &mut [Placement], failed: Vec<usize>) -> Vec<usize> {
     let mut fixed: Vec<Rect> = obstacles.to_vec();
     fixed.extend(blocks.iter().map(|b| fixture_rect(b.x, b.y)));
-    let mut still = Vec::new();
+    let all_but = |placed: &[Placement], skip: &[usize]| -> Vec<Rect> {
+        let mut taken = fixed.clone();
+        taken.extend((0..placed.len()).filter(|k| !skip.contains(k)).map(|k| placed[k].rect));
+        taken
+    };
+    let is_clear = |placed: &[Placement], i: usize| {
+        clear(&placed[i].rect, &inner(&blocks[i].room), &all_but(placed, &[i]))
+    };
+    let mut touched = failed.clone();
     'failed: for f in failed {
+        if is_clear(placed, f) {
+            continue;
+        }
         let room_f = inner(&blocks[f].room);
-        for spot in candidates(&blocks[f]).filter(|c| clear(&c.rect, &room_f, &fixed)) {
+        let spots: Vec<Placement> =
+            candidates(&blocks[f]).filter(|c| clear(&c.rect, &room_f, &fixed)).collect();
+        // Each blocker's spots clear of all but `f` and itself, found once.
+        let mut free: Vec<Option<Vec<Placement>>> = vec![None; placed.len()];
+        for spot in spots {
             let mut blockers =
                 (0..placed.len()).filter(|&j| j != f && placed[j].rect.overlap(&spot.rect.grown(GAP)) > 1e-9);
-            let (Some(j), None) = (blockers.next(), blockers.next()) else { continue };
-            let mut taken = fixed.clone();
-            taken.extend((0..placed.len()).filter(|&k| k != f && k != j).map(|k| placed[k].rect));
-            taken.push(spot.rect);
-            let room_j = inner(&blocks[j].room);
-            if let Some(moved) = candidates(&blocks[j]).find(|c| clear(&c.rect, &room_j, &taken)) {
-                placed[f] = spot;
-                placed[j] = moved;
-                continue 'failed;
+            match (blockers.next(), blockers.next()) {
+                (None, _) => {
+                    placed[f] = spot;
+                    continue 'failed;
+                }
+                (Some(j), None) => {
+                    let room_j = inner(&blocks[j].room);
+                    let taken = all_but(placed, &[f, j]);
+                    let spots_j = free[j].get_or_insert_with(|| {
+                        candidates(&blocks[j]).filter(|c| clear(&c.rect, &room_j, &taken)).collect()
+                    });
+                    if let Some(moved) = spots_j.iter().find(|c| clear(&c.rect, &room_j, &[spot.rect])) {
+                        placed[f] = spot;
+                        placed[j] = *moved;
+                        touched.push(j);
+                        continue 'failed;
+                    }
+                }
+                _ => {}
             }
         }
-        still.push(f);
     }
-    still
+    touched.sort_unstable();
+    touched.dedup();
+    touched.into_iter().filter(|&i| !is_clear(placed, i)).collect()
 }
 
 /// A fixture's square (blocks keep [`GAP`] from it, as from everything).

@@ -97,13 +97,14 @@ const LABELS: &str = "const rooms = [...document.querySelectorAll('#map .room re
     return { labels: labels.length, crossing: labels.filter(l => !rooms.some(r => inside(l.r, r))).map(l => l.t), overlapping };";
 
 /// The map's objects drawn by class: objects listed, glyphs drawn, and the glyphs without a
-/// class or not just before their object's line.
+/// class or not just before their object's name (overlapping it, off its line, or more than
+/// a line's height to its left).
 const GLYPHS: &str = "const out = { objects: 0, glyphs: 0, classless: [], astray: [] }; \
     for (const t of document.querySelectorAll('#map text.object')) { out.objects += 1; \
       const g = t.previousElementSibling; if (!g || !g.classList.contains('glyph')) continue; out.glyphs += 1; \
       const icon = g.querySelector('.icon'); if (!icon || !icon.dataset.class) out.classless.push(t.dataset.object); \
       const a = g.getBoundingClientRect(), b = t.getBoundingClientRect(); \
-      if (a.right > b.left + 0.5 || a.bottom < b.top || a.top > b.bottom) out.astray.push(t.dataset.object); } \
+      if (a.right > b.left + 0.5 || b.left - a.right > b.height || a.bottom < b.top || a.top > b.bottom) out.astray.push(t.dataset.object); } \
     return out;";
 
 /// Checks that no label on the map overlaps another or crosses a wall; returns how many there are.

@@ -4,15 +4,18 @@
 
 use yew::prelude::*;
 
-/// The glyph's fill for an object with `flags` (the map's state words): dirty first, as it is
-/// what the cleaner is for, then cooked, holding something, empty.
+/// The glyph's fill for an object with `flags` (the map's state words, as [`Scene::of`] gives
+/// them: `dirty`, `cooked`, `empty`, or what it contains): dirty first, as it is what the
+/// cleaner is for, then cooked, holding something, empty.
+///
+/// [`Scene::of`]: crate::scene::Scene::of
 pub fn state_fill(flags: &[String]) -> &'static str {
     let has = |f: &str| flags.iter().any(|x| x == f);
     if has("dirty") {
         "#c0302b"
     } else if has("cooked") {
         "#e08a00"
-    } else if flags.iter().any(|x| x.starts_with("contains")) {
+    } else if flags.iter().any(|x| !["dirty", "cooked", "empty"].contains(&x.as_str())) {
         "#6f9e4f"
     } else if has("empty") {
         "#ffffff"
@@ -80,14 +83,23 @@ pub fn legend_icon(class: &str, flags: &[String], px: u32) -> Html {
 #[cfg(test)]
 mod tests {
     use super::state_fill;
+    use crate::scene::Scene;
+
+    /// The fill of `object` in the scene of `facts`, as the map draws it.
+    fn fill(facts: &[&str], object: &str) -> &'static str {
+        let facts: Vec<String> = facts.iter().map(|f| f.to_string()).collect();
+        let scene = Scene::of(&facts);
+        let o = scene.objects_at.values().flatten().find(|o| o.name == object).expect("on the map");
+        state_fill(&o.flags)
+    }
 
     #[test]
     fn dirt_shows_first_then_cooking_then_contents_then_emptiness() {
-        let f = |w: &[&str]| state_fill(&w.iter().map(|s| s.to_string()).collect::<Vec<_>>());
-        assert_eq!(f(&["cooked", "dirty"]), "#c0302b");
-        assert_eq!(f(&["contains-pasta", "cooked"]), "#e08a00");
-        assert_eq!(f(&["empty", "contains-oats"]), "#6f9e4f");
-        assert_eq!(f(&["empty"]), "#ffffff");
-        assert_eq!(f(&[]), "#8a9bb0");
+        let on = "(at x counter)";
+        assert_eq!(fill(&[on, "(cooked x)", "(dirty x)"], "x"), "#c0302b");
+        assert_eq!(fill(&[on, "(contains x pasta)", "(cooked x)"], "x"), "#e08a00");
+        assert_eq!(fill(&[on, "(contains x oats)"], "x"), "#6f9e4f");
+        assert_eq!(fill(&[on, "(empty x)"], "x"), "#ffffff");
+        assert_eq!(fill(&[on], "x"), "#8a9bb0");
     }
 }

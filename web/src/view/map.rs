@@ -125,7 +125,9 @@ pub fn map(model: &Model, link: &Scope<App>, focus: &[String]) -> Html {
             let class = classes!(
                 "object", "label", dirty.then_some("dirty"), sel.then_some("selected"), focused.then_some("lesson-focus")
             );
-            // An object's line starts where its block's widest line could, with its glyph.
+            // An object's line starts at its own estimated left edge (for a left-anchored block,
+            // the block's), glyph first: the glyph needs a known start, which text-anchor
+            // `end` or `middle` would not give.
             let line = labels::Line::object(labels::object_line(o));
             let size = labels::FONT * at.scale;
             let left = labels::line_start(at.anchor, at.x, labels::text_width(&line, size));
@@ -218,7 +220,7 @@ pub fn legend(model: &Model) -> Html {
             { for kinds }
             { state("dirty", " dirty") }
             { state("cooked", " cooked") }
-            { state("contains-", " holding food") }
+            { state("oats", " holding food") }
             { state("empty", " empty") }
             <span class="key"><span class="dirty">{ "name (dirty, …)" }</span>{ " an object's states in words (red: dirty)" }</span>
             <span class="key"><span class="focus">{ "name" }</span>{ " the lesson's highlight" }</span>
