@@ -32,8 +32,8 @@ pub fn is_playground(fragment: &str) -> bool {
 pub fn encode(task: &TaskText, algorithm: Algorithm, heuristic: HeuristicKind) -> Result<String, String> {
     let text = format!(
         "{PREFIX}&s={}&h={}&d={}&p={}",
-        algorithm_name(algorithm),
-        heuristic_name(heuristic),
+        algorithm.name(),
+        heuristic.name(),
         escape(&task.domain),
         escape(&task.problem)
     );
@@ -71,25 +71,6 @@ pub fn decode(fragment: &str) -> Result<Shared, String> {
         _ => return Err("the link has a domain or a problem but not both".into()),
     };
     Ok(shared)
-}
-
-/// The name the CLI's `--search` takes.
-pub fn algorithm_name(a: Algorithm) -> &'static str {
-    match a {
-        Algorithm::Astar => "astar",
-        Algorithm::Gbfs => "gbfs",
-        Algorithm::LazyGbfs => "lazy-gbfs",
-    }
-}
-
-/// The name the CLI's `--heuristic` takes.
-pub fn heuristic_name(h: HeuristicKind) -> &'static str {
-    match h {
-        HeuristicKind::Blind => "blind",
-        HeuristicKind::Max => "max",
-        HeuristicKind::Add => "add",
-        HeuristicKind::FF => "ff",
-    }
 }
 
 /// Percent-encodes everything but unreserved characters, so the text survives any URL handling.

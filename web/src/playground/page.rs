@@ -7,7 +7,7 @@
 //! interrupted from outside the worker it runs in. A worker that failed is replaced too.
 
 use super::examples::EXAMPLES;
-use super::link::{self, algorithm_name, heuristic_name};
+use super::link;
 use super::{
     handle, span_of, state_after, Counters, Located, Planned, PlayRequest, PlayResponse, Stage, TaskText,
     Which,
@@ -457,14 +457,14 @@ impl Playground {
                 <label>{ " Search " }
                     <select id="play-search" onchange={on_search}>
                         { for ALGORITHMS.iter().map(|(a, name)| html! {
-                            <option value={algorithm_name(*a)} selected={self.algorithm == *a}>{ *name }</option>
+                            <option value={a.name()} selected={self.algorithm == *a}>{ *name }</option>
                         }) }
                     </select>
                 </label>
                 <label>{ " Heuristic " }
                     <select id="play-heuristic" onchange={on_heuristic}>
                         { for HEURISTICS.iter().map(|(h, name)| html! {
-                            <option value={heuristic_name(*h)} selected={self.heuristic == *h}>{ *name }</option>
+                            <option value={h.name()} selected={self.heuristic == *h}>{ *name }</option>
                         }) }
                     </select>
                 </label>
@@ -575,9 +575,9 @@ impl Playground {
     }
 
     fn result(&self, link: &yew::html::Scope<Playground>) -> Html {
-        let with = self.planned_with.map_or(String::new(), |(a, h)| {
-            format!(" (--search {} --heuristic {})", algorithm_name(a), heuristic_name(h))
-        });
+        let with = self
+            .planned_with
+            .map_or(String::new(), |(a, h)| format!(" (--search {} --heuristic {})", a.name(), h.name()));
         match &self.planned {
             None | Some(PlayResponse::Located(_)) => html! {},
             Some(PlayResponse::Planned(p)) => self.planned_view(link, p, &with),

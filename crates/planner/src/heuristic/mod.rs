@@ -55,6 +55,22 @@ impl HeuristicKind {
     }
 }
 
+impl HeuristicKind {
+    /// Every heuristic, in the order menus list them.
+    pub const ALL: [HeuristicKind; 4] =
+        [HeuristicKind::FF, HeuristicKind::Add, HeuristicKind::Max, HeuristicKind::Blind];
+
+    /// The name [`FromStr`](std::str::FromStr) reads (the CLI's `--heuristic`).
+    pub fn name(self) -> &'static str {
+        match self {
+            HeuristicKind::Blind => "blind",
+            HeuristicKind::Max => "max",
+            HeuristicKind::Add => "add",
+            HeuristicKind::FF => "ff",
+        }
+    }
+}
+
 impl std::str::FromStr for HeuristicKind {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
@@ -64,6 +80,18 @@ impl std::str::FromStr for HeuristicKind {
             "add" | "hadd" => Ok(HeuristicKind::Add),
             "ff" | "hff" => Ok(HeuristicKind::FF),
             _ => Err(format!("unknown heuristic `{s}` (expected ff, add, max or blind)")),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::HeuristicKind;
+
+    #[test]
+    fn each_heuristic_reads_back_from_its_name() {
+        for h in HeuristicKind::ALL {
+            assert_eq!(h.name().parse::<HeuristicKind>(), Ok(h));
         }
     }
 }

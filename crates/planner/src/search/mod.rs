@@ -28,6 +28,20 @@ pub enum Algorithm {
     LazyGbfs,
 }
 
+impl Algorithm {
+    /// Every algorithm, in the order menus list them.
+    pub const ALL: [Algorithm; 3] = [Algorithm::Astar, Algorithm::Gbfs, Algorithm::LazyGbfs];
+
+    /// The name [`FromStr`](std::str::FromStr) reads (the CLI's `--search`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Algorithm::Astar => "astar",
+            Algorithm::Gbfs => "gbfs",
+            Algorithm::LazyGbfs => "lazy-gbfs",
+        }
+    }
+}
+
 impl std::str::FromStr for Algorithm {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
@@ -410,4 +424,16 @@ pub fn search(
     let mut stats = space.stats;
     stats.search_ms = start.elapsed().as_secs_f64() * 1e3;
     SearchResult { outcome, stats }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Algorithm;
+
+    #[test]
+    fn each_algorithm_reads_back_from_its_name() {
+        for a in Algorithm::ALL {
+            assert_eq!(a.name().parse::<Algorithm>(), Ok(a));
+        }
+    }
 }
