@@ -8,6 +8,7 @@ use crate::model::{Effect, Model, Msg};
 use crate::playground::link::{is_playground, PREFIX};
 use crate::playground::page::Playground;
 use crate::view;
+use crate::worker_port::WorkerPort;
 use gloo::timers::callback::{Interval, Timeout};
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -35,11 +36,7 @@ pub struct AppProps {
 }
 
 enum Backend {
-    Worker {
-        worker: web_sys::Worker,
-        _on_message: Closure<dyn FnMut(web_sys::MessageEvent)>,
-        _on_error: Closure<dyn FnMut(web_sys::ErrorEvent)>,
-    },
+    Worker(WorkerPort),
     Inline(Rc<RefCell<Engine>>),
     /// The worker could not start; every request fails with this.
     Broken(String),
@@ -80,36 +77,21 @@ pub struct App {
 }
 
 fn worker_backend(link: &yew::html::Scope<App>) -> Backend {
-    let worker = match web_sys::Worker::new("worker.js") {
-        Ok(w) => w,
-        Err(e) => return Backend::Broken(format!("the planning worker did not start: {e:?}")),
+    let l = link.clone();
+    let answer = move |r: Result<Response, String>| {
+        l.send_message(Msg::Engine(r.unwrap_or_else(|error| Response::Failed { error })))
     };
-    let l = link.clone();
-    let on_message = Closure::<dyn FnMut(web_sys::MessageEvent)>::new(move |e: web_sys::MessageEvent| {
-        let response = serde_wasm_bindgen::from_value::<Response>(e.data()).unwrap_or_else(|err| {
-            Response::Failed { error: format!("the planning worker sent what the page cannot read: {err}") }
-        });
-        l.send_message(Msg::Engine(response));
-    });
-    let l = link.clone();
-    let on_error = Closure::<dyn FnMut(web_sys::ErrorEvent)>::new(move |e: web_sys::ErrorEvent| {
-        l.send_message(Msg::Engine(Response::Failed {
-            error: format!("the planning worker failed: {} ({}:{})", e.message(), e.filename(), e.lineno()),
-        }));
-    });
-    worker.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
-    worker.set_onerror(Some(on_error.as_ref().unchecked_ref()));
-    Backend::Worker { worker, _on_message: on_message, _on_error: on_error }
+    match WorkerPort::start("worker.js", "the planning worker", answer) {
+        Ok(port) => Backend::Worker(port),
+        Err(error) => Backend::Broken(error),
+    }
 }
 
 impl App {
     fn send(&self, link: &yew::html::Scope<App>, request: Request) {
         match &self.backend {
-            Backend::Worker { worker, .. } => {
-                let posted = serde_wasm_bindgen::to_value(&request)
-                    .map_err(|e| e.to_string())
-                    .and_then(|v| worker.post_message(&v).map_err(|e| format!("{e:?}")));
-                if let Err(error) = posted {
+            Backend::Worker(port) => {
+                if let Err(error) = port.post(&request) {
                     link.send_message(Msg::Engine(Response::Failed {
                         error: format!("the request did not reach the worker: {error}"),
                     }));

@@ -19,3 +19,4 @@ pub mod scene;
 pub mod app;
 mod view;
 pub mod worker;
+mod worker_port;

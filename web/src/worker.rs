@@ -21,10 +21,11 @@ thread_local! {
     static WAITING: RefCell<Option<VecDeque<JsValue>>> = const { RefCell::new(None) };
 }
 
-fn post(response: &Response) {
+/// Posts `answer` to the page (the engine's or the playground's).
+fn post<T: serde::Serialize>(answer: &T) {
     let scope: web_sys::DedicatedWorkerGlobalScope = js_sys::global().unchecked_into();
-    let value = serde_wasm_bindgen::to_value(response)
-        .unwrap_or_else(|e| JsValue::from_str(&format!("the engine's answer did not encode: {e}")));
+    let value = serde_wasm_bindgen::to_value(answer)
+        .unwrap_or_else(|e| JsValue::from_str(&format!("the worker's answer did not encode: {e}")));
     // A failed post means the page has gone; nobody is left to tell.
     let _ = scope.post_message(&value);
 }
@@ -71,15 +72,9 @@ pub fn worker_handle(message: JsValue) {
 #[wasm_bindgen]
 pub fn playground_handle(message: JsValue) {
     use crate::playground::{handle, PlayRequest, PlayResponse};
-    fn post_play(r: PlayResponse) {
-        let scope: web_sys::DedicatedWorkerGlobalScope = js_sys::global().unchecked_into();
-        let value = serde_wasm_bindgen::to_value(&r)
-            .unwrap_or_else(|e| JsValue::from_str(&format!("the playground's answer did not encode: {e}")));
-        let _ = scope.post_message(&value);
-    }
     match serde_wasm_bindgen::from_value::<PlayRequest>(message) {
-        Ok(request) => handle(request, std::rc::Rc::new(post_play)),
-        Err(e) => post_play(PlayResponse::Failed {
+        Ok(request) => handle(request, std::rc::Rc::new(|r| post(&r))),
+        Err(e) => post(&PlayResponse::Failed {
             error: format!("the page sent a request the playground cannot read: {e}"),
         }),
     }

@@ -13,9 +13,9 @@ use super::{
     Which,
 };
 use crate::app::EngineKind;
+use crate::worker_port::WorkerPort;
 use courtesy_planner::{Algorithm, HeuristicKind};
 use std::rc::Rc;
-use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 use yew::prelude::*;
 
@@ -84,21 +84,6 @@ enum Work {
     Validating,
 }
 
-struct PlayWorker {
-    worker: web_sys::Worker,
-    _on_message: Closure<dyn FnMut(web_sys::MessageEvent)>,
-    _on_error: Closure<dyn FnMut(web_sys::ErrorEvent)>,
-}
-
-impl Drop for PlayWorker {
-    fn drop(&mut self) {
-        // Unhooked first: a message already on its way must not call a dropped closure.
-        self.worker.set_onmessage(None);
-        self.worker.set_onerror(None);
-        self.worker.terminate();
-    }
-}
-
 /// The playground tab.
 pub struct Playground {
     task: TaskText,
@@ -120,7 +105,7 @@ pub struct Playground {
     answers: u64,
     /// Whether the last search was stopped by the user.
     stopped: bool,
-    worker: Option<PlayWorker>,
+    worker: Option<WorkerPort>,
     notice: Option<String>,
     shared: Option<String>,
     backdrops: [NodeRef; 3],
@@ -151,11 +136,8 @@ impl Playground {
                         }
                     }
                 }
-                let worker = &self.worker.as_ref().expect("started").worker;
-                let posted = serde_wasm_bindgen::to_value(&request)
-                    .map_err(|e| e.to_string())
-                    .and_then(|v| worker.post_message(&v).map_err(|e| format!("{e:?}")));
-                if let Err(error) = posted {
+                let port = self.worker.as_ref().expect("started");
+                if let Err(error) = port.post(&request) {
                     ctx.link().send_message(PlayMsg::Answer(PlayResponse::Failed {
                         error: format!("the request did not reach the playground's worker: {error}"),
                     }));
@@ -202,32 +184,12 @@ impl Playground {
     }
 }
 
-fn start_worker(link: &yew::html::Scope<Playground>) -> Result<PlayWorker, String> {
-    let worker = web_sys::Worker::new("worker.js?playground")
-        .map_err(|e| format!("the playground's worker did not start: {e:?}"))?;
+fn start_worker(link: &yew::html::Scope<Playground>) -> Result<WorkerPort, String> {
     let l = link.clone();
-    let on_message = Closure::<dyn FnMut(web_sys::MessageEvent)>::new(move |e: web_sys::MessageEvent| {
-        let r = serde_wasm_bindgen::from_value::<PlayResponse>(e.data()).unwrap_or_else(|err| {
-            PlayResponse::Failed {
-                error: format!("the playground's worker sent what the page cannot read: {err}"),
-            }
-        });
-        l.send_message(PlayMsg::Answer(r));
-    });
-    let l = link.clone();
-    let on_error = Closure::<dyn FnMut(web_sys::ErrorEvent)>::new(move |e: web_sys::ErrorEvent| {
-        l.send_message(PlayMsg::Answer(PlayResponse::Failed {
-            error: format!(
-                "the playground's worker failed: {} ({}:{})",
-                e.message(),
-                e.filename(),
-                e.lineno()
-            ),
-        }));
-    });
-    worker.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
-    worker.set_onerror(Some(on_error.as_ref().unchecked_ref()));
-    Ok(PlayWorker { worker, _on_message: on_message, _on_error: on_error })
+    let answer = move |r: Result<PlayResponse, String>| {
+        l.send_message(PlayMsg::Answer(r.unwrap_or_else(|error| PlayResponse::Failed { error })))
+    };
+    WorkerPort::start("worker.js?playground", "the playground's worker", answer)
 }
 
 impl Component for Playground {
