@@ -132,15 +132,18 @@ impl Engine {
         self.models.insert(kind, models);
     }
 
-    /// The estimator `kind` for `world`: the learned one from the models given, if any.
+    /// The estimator `kind` for `world` with `tasked` robots: the learned one from the models
+    /// given, if any, loading only those robots' (the anticipatory policies and a free robot
+    /// estimate no others).
     fn estimator(
         &self,
         kind: EstimatorKind,
         world: &World,
+        tasked: &[String],
     ) -> Result<Box<dyn Estimator>, courtesy_core::CoreError> {
         match (kind, self.models.get(&world.kind)) {
             (EstimatorKind::Learned, Some(Ok(models))) => {
-                Ok(Box::new(LearnedEstimator::from_models(world, &mut |r| models.get(r).cloned())?))
+                Ok(Box::new(LearnedEstimator::for_robots(world, tasked, &mut |r| models.get(r).cloned())?))
             }
             (EstimatorKind::Learned, Some(Err(why))) => Err(courtesy_core::CoreError::Model {
                 robot: world.robot_ids().join(", "),
@@ -162,13 +165,10 @@ impl Engine {
         match request {
             Request::Load { scenario } => {
                 self.session = None;
-                let world = scenario.world().map_err(text)?;
-                scenario.check(&world).map_err(text)?;
-                let session = Session::with_estimator(
-                    world,
-                    scenario.robots.clone(),
+                let session = Session::of_scenario(
+                    &scenario,
                     &PolicyKind::ALL,
-                    &mut |w| self.estimator(scenario.estimator, w),
+                    &mut |w| self.estimator(scenario.estimator, w, &scenario.tasked()),
                     SamplingOptions::default(),
                 )
                 .map_err(text)?;
@@ -188,7 +188,12 @@ impl Engine {
             Request::Check { scenario } => {
                 let world = scenario.world().map_err(text)?;
                 let unsolvable = unsolvable_tasks(&world, &scenario.robots).map_err(text)?;
-                let unsolvable = unsolvable.iter().map(|t| format!("{}: {t}", t.robot)).collect();
+                // The free robot is given no tasks, so none of its can fail.
+                let unsolvable = unsolvable
+                    .iter()
+                    .filter(|t| scenario.free.as_ref() != Some(&t.robot))
+                    .map(|t| format!("{}: {t}", t.robot))
+                    .collect();
                 out(Response::Checked { scenario: scenario.encode(), unsolvable });
             }
             Request::Export { policy, task } => {
@@ -209,7 +214,16 @@ impl Engine {
         let step = session.steps() + 1;
         let mut views = Vec::with_capacity(of);
         for i in 0..of {
-            let v = session.step_track(i, task).map_err(|e| e.to_string())?;
+            let v = match session.step_track(i, task) {
+                Ok(v) => v,
+                Err(e) => {
+                    // All policies stay at the same step: those that planned it take it back.
+                    for done in 0..i {
+                        session.undo_track(done);
+                    }
+                    return Err(e.to_string());
+                }
+            };
             out(Response::Progress { step, policy: v.policy, done: i + 1, of });
             views.push(v);
         }

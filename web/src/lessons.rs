@@ -68,6 +68,15 @@ pub enum Claim {
         /// The step whose extra cost pays off.
         first: usize,
     },
+    /// After step `after` the scenario's free robot washes something in the courteous world
+    /// (in the others it stays idle); step `later` then uses what it washed, and costs the
+    /// courteous world less, with fewer help calls, than the myopic one.
+    Readied {
+        /// The step after which the free robot acts.
+        after: usize,
+        /// The step that gains from it.
+        later: usize,
+    },
 }
 
 /// What a lesson's claim came to on the steps planned.
@@ -137,6 +146,20 @@ pub const LESSONS: &[Lesson] = &[
         fragment: "w=restaurant&s=0&r=cook.server.cleaner&t=cook:make-oats;server:serve-food:table1;cleaner:clean-item:pan",
         claim: Claim::PaysOffLater { first: 1 },
     },
+    Lesson {
+        id: "proactive-cleaner",
+        title: "The free cleaner readies the kitchen",
+        figure: "Fig. 6",
+        narrative: "Every pan waits dirty at the sink. The cleaner is given no tasks of its own (it is \
+            marked free under Robots): after every second task it may spend up to 100 s readying the \
+            world for the cook and the server. In the courteous world it washes a pan at the sink, so the \
+            cook's next make-oats needs no one's help; a myopic or selfish robot would stay idle, and the \
+            myopic cook calls the cleaner to wash a pan, at the help's cost.",
+        fragment: "w=restaurant&s=1&r=cook.server.cleaner\
+            &e=mvo:pan1:sink;set:pan1:dirty:1;mvo:pan2:sink;set:pan2:dirty:1;mvo:pan3:sink;set:pan3:dirty:1\
+            &t=cook:make-coffee;server:serve-coffee:table1;cook:make-oats&free=cleaner",
+        claim: Claim::Readied { after: 2, later: 3 },
+    },
 ];
 
 impl Claim {
@@ -145,6 +168,20 @@ impl Claim {
         match *self {
             Claim::LeftInReach { step, .. } | Claim::PutOn { step, .. } => step,
             Claim::PaysOffLater { first } => first,
+            Claim::Readied { after, .. } => after,
+        }
+    }
+
+    /// What the page highlights for the claim, for people.
+    pub fn highlighted(&self) -> String {
+        match *self {
+            Claim::Readied { after, .. } => {
+                format!("what the free robot washed after task {after} in the courteous world")
+            }
+            _ => format!(
+                "what the courteous and myopic plans of task {} leave in different places",
+                self.step()
+            ),
         }
     }
 }
@@ -224,8 +261,64 @@ impl Lesson {
                     focus: moved_apart(&steps[first - 1]),
                 }
             }
+            Claim::Readied { after, later } => {
+                let step = &steps[after - 1];
+                let interlude = step.view(PolicyKind::Courteous).interlude.as_ref().map(|i| &i.record);
+                let idle = [PolicyKind::Myopic, PolicyKind::Selfish]
+                    .iter()
+                    .all(|&p| step.view(p).interlude.is_none());
+                let washed: Vec<String> = interlude.map_or(Vec::new(), |i| washed(&i.plan));
+                let [m, c] = [PolicyKind::Myopic, PolicyKind::Courteous]
+                    .map(|p| steps[later - 1].view(p).record.clone());
+                let did = match interlude {
+                    None => format!("After task {after} the free robot did nothing in the courteous world."),
+                    Some(i) if washed.is_empty() => {
+                        format!(
+                            "After task {after} the {} readied the world ({:.1} s) but washed nothing.",
+                            i.robot, i.cost
+                        )
+                    }
+                    Some(i) => {
+                        format!(
+                            "After task {after} the {}, free, washed {} ({:.1} s of its own).",
+                            i.robot,
+                            washed.join(", "),
+                            i.cost
+                        )
+                    }
+                };
+                let used = washed.iter().find(|w| c.plan.iter().any(|a| names(a).contains(&w.as_str())));
+                Outcome {
+                    holds: used.is_some() && idle && c.cost < m.cost && c.help_calls < m.help_calls,
+                    said: format!(
+                        "{did} Task {later} ({}){}: courteous {:.1} s with {}; myopic {:.1} s with {}.",
+                        m.task,
+                        used.map_or(String::new(), |w| format!(", the courteous {} using {w}", c.robot)),
+                        c.cost,
+                        help_calls(c.help_calls),
+                        m.cost,
+                        help_calls(m.help_calls),
+                    ),
+                    focus: washed,
+                }
+            }
         })
     }
+}
+
+/// The objects a plan washes.
+fn washed(plan: &[String]) -> Vec<String> {
+    plan.iter()
+        .filter_map(|a| {
+            let words = names(a);
+            (words.first() == Some(&"wash")).then(|| words.get(2).map(|w| w.to_string())).flatten()
+        })
+        .collect()
+}
+
+/// An action's name and arguments: `(wash cleaner pan1 sink)` → wash, cleaner, pan1, sink.
+fn names(action: &str) -> Vec<&str> {
+    action.trim_matches(['(', ')']).split_whitespace().collect()
 }
 
 /// The lesson `scenario` shows, if any.
@@ -249,7 +342,7 @@ fn ends(step: &StepEntry, item: Item) -> [Option<String>; 2] {
 /// The pan a plan cooked in.
 fn cooked_in(plan: &[String]) -> Option<String> {
     plan.iter().find_map(|a| {
-        let words: Vec<&str> = a.trim_matches(['(', ')']).split_whitespace().collect();
+        let words = names(a);
         (words.first() == Some(&"cook")).then(|| words.get(2).map(|w| w.to_string())).flatten()
     })
 }

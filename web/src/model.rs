@@ -137,6 +137,9 @@ pub enum Msg {
     AddObjectHere,
     /// Toggle a robot's presence.
     ToggleRobot(String),
+    /// Make a robot present the free one (given no tasks, readying the courteous world), or
+    /// give it tasks again.
+    ToggleFree(String),
     /// The robot of the next task.
     ChooseRobot(String),
     /// The task of the next step (index into the robot's responsibilities).
@@ -220,7 +223,7 @@ impl Model {
 
     fn new(scenario: Scenario) -> Model {
         let world = Rc::new(scenario.world().expect("checked scenario"));
-        let first = scenario.robots.first().cloned().unwrap_or_default();
+        let first = scenario.tasked().first().cloned().unwrap_or_default();
         let add_fixture = edit::addable_fixtures(scenario.kind)[0].to_string();
         let add_object = edit::addable_objects(scenario.kind)[0].to_string();
         Model {
@@ -270,9 +273,9 @@ impl Model {
             if let Some(end) = self.hover.and_then(|h| courteous.candidate_ends.get(h)) {
                 return end.clone();
             }
-            let v = last.view(self.view_policy);
-            let i = self.frame.unwrap_or(usize::MAX).min(v.trajectory.len() - 1);
-            return v.trajectory[i].clone();
+            let frames = last.view(self.view_policy).frames();
+            let i = self.frame.unwrap_or(usize::MAX).min(frames.len() - 1);
+            return frames[i].1.to_vec();
         }
         let mut facts: Vec<String> = self.world.init.iter().map(|f| f.to_string()).collect();
         facts.extend(self.scenario.robots.iter().map(|r| format!("(present {r})")));
@@ -404,6 +407,7 @@ impl Model {
                 _ => self.error("Select the fixture to put the new object on first".into()),
             },
             Msg::ToggleRobot(r) => self.toggle_robot(r),
+            Msg::ToggleFree(r) => self.toggle_free(r),
             Msg::ChooseRobot(r) => {
                 self.next = (r, 0);
                 Vec::new()
@@ -466,7 +470,7 @@ impl Model {
                 vec![Effect::StartTimer]
             }
             Msg::Tick => {
-                let len = self.steps.last().map_or(0, |s| s.view(self.view_policy).trajectory.len());
+                let len = self.steps.last().map_or(0, |s| s.view(self.view_policy).frames().len());
                 match self.frame {
                     Some(f) if f + 1 < len => {
                         self.frame = Some(f + 1);
@@ -637,9 +641,33 @@ impl Model {
             let order = self.world.robot_ids();
             robots.sort_by_key(|r| order.iter().position(|o| o == r));
         }
+        if self.scenario.free.as_ref().is_some_and(|f| !robots.contains(f) || robots.len() == 1) {
+            self.scenario.free = None;
+        }
         self.scenario.robots = robots;
-        if !self.scenario.robots.contains(&self.next.0) {
-            self.next = (self.scenario.robots[0].clone(), 0);
+        self.robots_changed()
+    }
+
+    fn toggle_free(&mut self, robot: String) -> Vec<Effect> {
+        if let Err(why) = self.can_edit() {
+            return self.error(why);
+        }
+        if self.scenario.free.as_ref() == Some(&robot) {
+            self.scenario.free = None;
+        } else if !self.scenario.robots.contains(&robot) {
+            return self.error(format!("`{robot}` is not present: tick it under Robots first"));
+        } else if self.scenario.robots.len() == 1 {
+            return self.error("A free robot readies the world for others: add another robot first".into());
+        } else {
+            self.scenario.free = Some(robot);
+        }
+        self.robots_changed()
+    }
+
+    fn robots_changed(&mut self) -> Vec<Effect> {
+        let tasked = self.scenario.tasked();
+        if !tasked.contains(&self.next.0) {
+            self.next = (tasked[0].clone(), 0);
         }
         self.notice = None;
         self.reload()
@@ -651,6 +679,9 @@ impl Model {
         }
         if !self.scenario.robots.contains(&task.robot) {
             return self.error(format!("`{}` is not present: tick it under Robots first", task.robot));
+        }
+        if self.scenario.free.as_ref() == Some(&task.robot) {
+            return self.error(format!("`{}` is the free robot: it is given no tasks", task.robot));
         }
         self.scenario.tasks.push(task.clone());
         self.busy = Some(Busy {
@@ -885,6 +916,37 @@ pub(crate) mod tests {
         assert_eq!(m.selection, None);
         m.update(Msg::Key { key: "n".into(), shift: false });
         assert_eq!(m.selection, Some(Selection::Fixture(m.world.layout.fixtures[0].name.clone())));
+    }
+
+    #[test]
+    fn a_free_robot_is_given_no_tasks_and_leaves_with_its_presence() {
+        let (mut m, mut e) = start("w=restaurant&s=3");
+        let effects = m.update(Msg::ToggleFree("cook".into()));
+        settle(&mut m, &mut e, effects);
+        assert_eq!(m.scenario.free.as_deref(), Some("cook"));
+        assert_eq!(m.next.0, "server", "the next task's robot is not the free one");
+        let mut task = m.next_tasks()[0].0.clone();
+        task.robot = "cook".into();
+        let effects = m.step(task);
+        assert!(effects.is_empty());
+        assert!(
+            matches!(&m.notice, Some(Notice::Error(t)) if t.contains("`cook` is the free robot")),
+            "{:?}",
+            m.notice
+        );
+        let effects = m.update(Msg::ToggleRobot("cook".into()));
+        settle(&mut m, &mut e, effects);
+        assert_eq!(m.scenario.free, None, "a robot no longer present is not free");
+        let effects = m.update(Msg::ToggleRobot("server".into()));
+        settle(&mut m, &mut e, effects);
+        assert_eq!(m.scenario.robots, ["cleaner"]);
+        m.update(Msg::ToggleFree("cleaner".into()));
+        assert!(
+            matches!(&m.notice, Some(Notice::Error(t)) if t.contains("add another robot first")),
+            "{:?}",
+            m.notice
+        );
+        assert_eq!(m.scenario.free, None);
     }
 
     #[test]

@@ -231,10 +231,14 @@ fn cli_costs(cli: &Cli, scenario: &str) -> Result<Vec<Vec<f64>>, String> {
 fn cli_times(cli: &Cli, scenario: &str) -> Result<(Vec<Vec<f64>>, Vec<f64>), String> {
     let v = cli_json(cli, scenario)?;
     let steps = v["steps"].as_array().ok_or("the CLI's JSON has no steps")?;
-    let costs =
-        (0..3).map(|p| steps.iter().map(|s| s[p]["cost"].as_f64().unwrap_or(f64::NAN)).collect()).collect();
     let ms = steps.iter().map(|s| s[2]["planner_ms"].as_f64().unwrap_or(f64::NAN)).collect();
-    Ok((costs, ms))
+    Ok((costs_of(&v), ms))
+}
+
+/// The per-step costs, one list per policy, in the CLI's replay JSON `v`.
+fn costs_of(v: &Value) -> Vec<Vec<f64>> {
+    let steps = v["steps"].as_array().map_or(&[][..], Vec::as_slice);
+    (0..3).map(|p| steps.iter().map(|s| s[p]["cost"].as_f64().unwrap_or(f64::NAN)).collect()).collect()
 }
 
 /// The median of `v` (one definition for every report: the core's).
@@ -303,13 +307,60 @@ pub fn run(cli: &Cli, dist: &Path, shots: &Path) -> Result<(), String> {
     let b = Browser::open(dport, &chromium, 1400, 1300)?;
     let result = scenario(cli, &b, &base, shots);
     b.close();
-    let report = result?;
+    let mut report = result?;
+    // One load is one draw of a noisy machine: the time to interactive again, over more.
+    let loads = cold_loads(dport, &chromium, &base)?;
+    report["cold_loads"] = loads;
     let text = serde_json::to_string_pretty(&report).expect("json");
     println!("{text}");
     std::fs::create_dir_all(shots).map_err(|e| e.to_string())?;
     std::fs::write(shots.join("report.json"), text + "\n").map_err(|e| e.to_string())?;
     eprintln!("e2e: passed");
     Ok(())
+}
+
+/// How many more times the page is loaded for its timings, each in a fresh browser (its own
+/// empty profile, so nothing is cached).
+const COLD_LOADS: usize = 5;
+
+/// The page's marks (module loaded, drawn, interactive, first lesson planned, in ms) on each of
+/// [`COLD_LOADS`] loads in a fresh browser, and their medians and ranges.
+fn cold_loads(port: u16, chromium: &str, base: &str) -> Result<Value, String> {
+    const MARKS: [&str; 4] =
+        ["courtesy-wasm", "courtesy-rendered", "courtesy-interactive", "courtesy-loaded"];
+    let mut runs: Vec<Vec<f64>> = Vec::new();
+    for _ in 0..COLD_LOADS {
+        let b = Browser::open(port, chromium, 1400, 1300)?;
+        let marks = b.goto(base).and_then(|()| wait_ready(&b)).and_then(|()| {
+            b.eval(
+                "return arguments[0].map(n => { const m = performance.getEntriesByName(n)[0]; return m ? m.startTime : null; });",
+                json!([MARKS]),
+            )
+        });
+        b.close();
+        let marks: Vec<Option<f64>> =
+            serde_json::from_value(marks?).map_err(|e| format!("the page's marks: {e}"))?;
+        let marks: Option<Vec<f64>> = marks.into_iter().collect();
+        runs.push(marks.ok_or("a fresh load did not set every mark")?);
+    }
+    let mut summary = serde_json::Map::new();
+    for (i, name) in MARKS.iter().enumerate() {
+        let v: Vec<f64> = runs.iter().map(|r| r[i]).collect();
+        let (lo, hi) = (v.iter().copied().fold(f64::INFINITY, f64::min), max(&v));
+        summary.insert(name.to_string(), json!({ "median_ms": median(&v), "min_ms": lo, "max_ms": hi }));
+    }
+    let m = |name: &str| summary[name]["median_ms"].as_f64().unwrap_or(f64::NAN);
+    eprintln!(
+        "e2e: {COLD_LOADS} fresh loads, medians: module loaded {:.0} ms, drawn {:.0} ms, interactive {:.0} ms \
+         (range {:.0}–{:.0}), the first lesson planned {:.0} ms",
+        m("courtesy-wasm"),
+        m("courtesy-rendered"),
+        m("courtesy-interactive"),
+        summary["courtesy-interactive"]["min_ms"].as_f64().unwrap_or(f64::NAN),
+        summary["courtesy-interactive"]["max_ms"].as_f64().unwrap_or(f64::NAN),
+        m("courtesy-loaded"),
+    );
+    Ok(json!({ "loads": runs, "marks": MARKS, "summary": summary }))
 }
 
 fn scenario(cli: &Cli, b: &Browser, base: &str, shots: &Path) -> Result<Value, String> {
@@ -400,6 +451,19 @@ fn scenario(cli: &Cli, b: &Browser, base: &str, shots: &Path) -> Result<Value, S
     check(hash(b)?.contains("r=cook.server&"), "unticking the cleaner did not remove it")?;
     b.click("#robot-cleaner")?;
     wait_ready(b)?;
+    // A free robot: in the link, out of the next task's robots, and back.
+    b.click("#free-cleaner")?;
+    wait_ready(b)?;
+    check(hash(b)?.ends_with("&free=cleaner"), format!("making the cleaner free: #{}", hash(b)?))?;
+    let robots =
+        b.eval("return [...document.querySelectorAll('#next-robot option')].map(o => o.value);", json!([]))?;
+    check(
+        robots == json!(["cook", "server"]),
+        format!("with the cleaner free the next task's robots are {robots}"),
+    )?;
+    b.click("#free-cleaner")?;
+    wait_ready(b)?;
+    check(!hash(b)?.contains("free="), "the cleaner stayed free")?;
     let scenario_before = hash(b)?;
 
     // Steps: a chosen task, two random ones, then "Run 2".
@@ -547,7 +611,7 @@ fn lessons(cli: &Cli, b: &Browser) -> Result<Vec<Value>, String> {
         json!([]),
     )?;
     let count = count.as_u64().unwrap_or(0);
-    check(count >= 5, format!("the Lessons menu offers {count} lessons"))?;
+    check(count >= 6, format!("the Lessons menu offers {count} lessons"))?;
     let shown = "const l = document.getElementById('lesson'); const o = l && l.querySelector('.outcome'); \
         return l ? { id: l.dataset.lesson, holds: l.dataset.holds, text: o ? o.textContent : '', \
         focus: document.querySelectorAll('#map .object.lesson-focus').length, \
@@ -575,7 +639,9 @@ fn lessons(cli: &Cli, b: &Browser) -> Result<Vec<Value>, String> {
             format!("lesson {}: nothing highlighted on the map", i + 1),
         )?;
         let (page, _) = page_costs(b)?;
-        same_costs(&page, &cli_costs(cli, &link)?)?;
+        let native = cli_json(cli, &link)?;
+        same_costs(&page, &costs_of(&native))?;
+        same_interludes(b, &native, &link, &format!("lesson {}", i + 1))?;
         let labels = labels_clear(b, &format!("lesson {}", i + 1))?;
         eprintln!(
             "e2e: lesson {} ({}) holds: {}; its map's {labels} labels are clear",
@@ -586,6 +652,53 @@ fn lessons(cli: &Cli, b: &Browser) -> Result<Vec<Value>, String> {
         out.push(json!({ "lesson": v["id"], "scenario": link, "steps": v["steps"] }));
     }
     Ok(out)
+}
+
+/// What a free robot did between tasks (the courteous column's interludes: step, cost and plan)
+/// is what the CLI's replay of the same link (`cli`, its JSON) did; and only the courteous world
+/// has any.
+fn same_interludes(b: &Browser, cli: &Value, link: &str, what: &str) -> Result<(), String> {
+    let page = b.eval(
+        "return ['myopic', 'selfish', 'courteous'].map(p => Array.from(document.querySelectorAll( \
+            `.policy[data-policy=\"${p}\"] .interlude`)).map(e => [Number(e.dataset.step), Number(e.dataset.cost), \
+            Array.from(e.querySelectorAll('.plan li')).map(l => l.textContent)]).sort((x, y) => x[0] - y[0]));",
+        json!([]),
+    )?;
+    let page: Vec<Vec<(u64, f64, Vec<String>)>> =
+        serde_json::from_value(page).map_err(|e| format!("{what}: interludes: {e}"))?;
+    check(
+        page[0].is_empty() && page[1].is_empty(),
+        format!("{what}: the free robot acted outside the courteous world: {page:?}"),
+    )?;
+    let native: Vec<(u64, f64, Vec<String>)> = cli["interludes"]
+        .as_array()
+        .map(|a| {
+            a.iter()
+                .map(|i| {
+                    let plan = i["plan"]
+                        .as_array()
+                        .map(|p| p.iter().filter_map(|s| s.as_str().map(str::to_string)).collect());
+                    (
+                        i["step"].as_u64().unwrap_or(0),
+                        i["cost"].as_f64().unwrap_or(f64::NAN),
+                        plan.unwrap_or_default(),
+                    )
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    let free = link.contains("&free=");
+    check(free || native.is_empty(), format!("{what}: the CLI reports interludes without a free robot"))?;
+    check(!free || !native.is_empty(), format!("{what}: the free robot never acted"))?;
+    check(page[2].len() == native.len(), format!("{what}: interludes: page {:?}, CLI {native:?}", page[2]))?;
+    for (p, c) in page[2].iter().zip(&native) {
+        // The page shows tenths of a second.
+        check(
+            p.0 == c.0 && (p.1 - c.1).abs() < 0.051 && p.2 == c.2,
+            format!("{what}: interlude after step {}: page {p:?}, CLI {c:?}", c.0),
+        )?;
+    }
+    Ok(())
 }
 
 /// From a laptop's width down to a phone's, the first lesson's page never scrolls sideways:

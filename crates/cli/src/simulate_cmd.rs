@@ -162,17 +162,22 @@ fn replay(args: &SimulateArgs, text: &str) -> Result<(String, i32), Failure> {
         let v = serde_json::json!({
             "scenario": scenario.encode(), "policies": PolicyKind::ALL, "totals": totals,
             "steps": steps.iter().map(|s| s.iter().map(|v| &v.record).collect::<Vec<_>>()).collect::<Vec<_>>(),
+            "interludes": steps.iter().flatten().filter_map(|v| v.interlude.as_ref().map(|i| &i.record)).collect::<Vec<_>>(),
         });
         return Ok((serde_json::to_string_pretty(&v).expect("json") + "\n", 0));
     }
     let mut out = String::new();
     let _ = writeln!(
         out,
-        "{} world, seed {}, {} edits, robots {}",
+        "{} world, seed {}, {} edits, robots {}{}",
         scenario.kind.name(),
         scenario.seed,
         scenario.edits.len(),
-        scenario.robots.join(",")
+        scenario.robots.join(","),
+        scenario
+            .free
+            .as_ref()
+            .map_or(String::new(), |f| format!(" ({f} free, readying the courteous world)"))
     );
     let _ = write!(out, "{:>4}  {:<8} {:<24}", "step", "robot", "task");
     for p in PolicyKind::ALL {
@@ -186,6 +191,16 @@ fn replay(args: &SimulateArgs, text: &str) -> Result<(String, i32), Failure> {
             let _ = write!(out, " {cost:>10} {:>4}", v.record.help_calls);
         }
         out.push('\n');
+        for i in views.iter().filter_map(|v| v.interlude.as_ref().map(|i| &i.record)) {
+            // Not a task: its cost is the free robot's, outside the totals (as in `bench --proactive`).
+            let _ = writeln!(
+                out,
+                "      then {} (free, courteous world only, {:.1} s): {}",
+                i.robot,
+                i.cost,
+                i.plan.join(" ")
+            );
+        }
     }
     let _ = write!(out, "{:>4}  {:<33}", "", "total");
     for t in &totals {

@@ -627,6 +627,31 @@ fn simulate_scenario_uses_the_scenarios_estimator_unless_told() {
 }
 
 #[test]
+fn simulate_scenario_shows_a_free_robots_interludes_outside_the_totals() {
+    let text =
+        "w=restaurant&s=1&r=cook.server.cleaner&free=cleaner&t=cook:make-coffee;server:serve-coffee:table1";
+    let (code, stdout, stderr) = run(&["simulate", "--scenario", text]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("(cleaner free, readying the courteous world)"), "{stdout}");
+    let (code, json, stderr) = run(&["simulate", "--scenario", text, "--json"]);
+    assert_eq!(code, 0, "{stderr}");
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let interludes = v["interludes"].as_array().unwrap();
+    // The free robot acts after every second task, in the courteous world only (here it does).
+    assert_eq!(interludes.len(), 1, "{interludes:?}");
+    for i in interludes {
+        assert_eq!((i["robot"].as_str(), i["step"].as_u64()), (Some("cleaner"), Some(2)));
+        assert!(stdout.contains(&format!(
+            "then cleaner (free, courteous world only, {:.1} s)",
+            i["cost"].as_f64().unwrap()
+        )));
+    }
+    let (code, _, stderr) = run(&["simulate", "--scenario", &format!("{text};cleaner:clear-containers")]);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("`cleaner` is the free robot"), "{stderr}");
+}
+
+#[test]
 fn usage_errors_exit_1_in_every_verb_and_help_exits_0() {
     let (d, p) = kitchen();
     for args in [

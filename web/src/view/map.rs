@@ -7,6 +7,7 @@ use crate::app::App;
 use crate::labels;
 use crate::model::{Model, Msg, Selection};
 use crate::scene::Scene;
+use courtesy_core::run::session::StepFrame;
 use yew::html::Scope;
 use yew::prelude::*;
 
@@ -244,13 +245,17 @@ fn caption(model: &Model) -> String {
             h + 1
         );
     }
-    match model.frame {
-        Some(0) => format!("{policy}, step {}: before the plan", v.record.step),
-        Some(f) => format!(
-            "{policy}, step {}: after {}",
-            v.record.step,
-            v.record.plan.get(f - 1).map_or("", String::as_str)
-        ),
-        None => format!("{policy}'s world after step {}", v.record.step),
+    let step = v.record.step;
+    let free = v.interlude.as_ref().map_or("", |i| i.record.robot.as_str());
+    match model.frame.and_then(|f| v.frames().get(f).map(|(what, _)| *what)) {
+        Some(StepFrame::Start) => format!("{policy}, step {step}: before the plan"),
+        Some(StepFrame::Plan(action)) => format!("{policy}, step {step}: after {action}"),
+        Some(StepFrame::Between) => {
+            format!("{policy}, after step {step}: before {free}, free, readies the world")
+        }
+        Some(StepFrame::Interlude(action)) => {
+            format!("{policy}, after step {step}: {free}, free, did {action}")
+        }
+        None => format!("{policy}'s world after step {step}"),
     }
 }

@@ -107,7 +107,7 @@ pub fn lesson(model: &Model, link: &Scope<App>, shown: Option<&(usize, &Lesson, 
             <h2>{ format!("Lesson {}: {} ", i + 1, l.title) }<small>{ format!("(the paper's {})", l.figure) }</small></h2>
             <p>{ l.narrative }</p>
             { said }
-            <p class="hint">{ format!("Highlighted on the map and in “why this plan”: what the courteous and myopic plans of task {} leave in different places. Switch the map between the policies' worlds with the tabs.", l.claim.step()) }</p>
+            <p class="hint">{ format!("Highlighted on the map and in “why this plan”: {}. Switch the map between the policies' worlds with the tabs.", l.claim.highlighted()) }</p>
         </section>
     }
 }
@@ -263,19 +263,30 @@ fn robot_details(model: &Model, link: &Scope<App>, id: &str, disabled: bool) -> 
 /// Which robots are present, and each one's responsibilities with their probabilities.
 pub fn robots(model: &Model, link: &Scope<App>) -> Html {
     let world = &model.world;
+    // Robots change the world every task starts from: not once tasks are stepped.
+    let locked = model.can_edit().is_err();
     let rows = world.robots.iter().enumerate().map(|(i, r)| {
         let present = model.scenario.robots.contains(&r.id);
+        let free = model.scenario.free.as_ref() == Some(&r.id);
         let id = r.id.clone();
+        let free_id = r.id.clone();
         let tasks = world.responsibilities(&r.id).map(|x| x.tasks.clone()).unwrap_or_default();
         let tasks = tasks.iter().map(|(t, p)| html! { <tr><td>{ t.to_string() }</td><td class="num">{ format!("{p:.3}") }</td></tr> });
         html! {
             <div class={classes!("robot-row", (!present).then_some("absent"))}>
                 <label>
-                    <input type="checkbox" id={format!("robot-{}", r.id)} checked={present}
+                    <input type="checkbox" id={format!("robot-{}", r.id)} checked={present} disabled={locked}
                         onchange={link.callback(move |_| Msg::ToggleRobot(id.clone()))} />
                     <b style={format!("color: {}", ROBOT_COLOURS[i % 4])}>{ format!(" {} ", r.id) }</b>
                     <span class="hint">{ &r.description }</span>
                 </label>
+                if present {
+                    <label class="free" title="given no tasks: after every second task it spends up to 100 s readying the courteous world for the others (Sec. VI); idle in the myopic and selfish worlds">
+                        <input type="checkbox" id={format!("free-{}", r.id)} checked={free} disabled={locked}
+                            onchange={link.callback(move |_| Msg::ToggleFree(free_id.clone()))} />
+                        { " free: no tasks, readies the courteous world" }
+                    </label>
+                }
                 <details>
                     <summary>{ format!("responsibilities ({})", tasks.len()) }</summary>
                     <div class="scrolls"><table class="responsibilities"><tr><th>{ "task" }</th><th>{ "P" }</th></tr>{ for tasks }</table></div>
@@ -296,9 +307,9 @@ pub fn stepper(model: &Model, link: &Scope<App>) -> Html {
     let busy = model.busy.is_some();
     let robots = model
         .scenario
-        .robots
-        .iter()
-        .map(|r| html! { <option value={r.clone()} selected={model.next.0 == *r}>{ r }</option> });
+        .tasked()
+        .into_iter()
+        .map(|r| html! { <option value={r.clone()} selected={model.next.0 == r}>{ r.clone() }</option> });
     let tasks = model.next_tasks();
     let tasks = tasks.iter().enumerate().map(|(i, (t, p))| {
         html! { <option value={i.to_string()} selected={model.next.1 == i}>{ format!("{t}  (P {p:.2})") }</option> }
@@ -380,6 +391,15 @@ pub fn policies(model: &Model, link: &Scope<App>) -> Html {
             };
             let beforehand = world_did(&r.beforehand, "first, food not served was thrown out:");
             let afterwards = world_did(&r.afterwards, "then the diners ate:");
+            let interlude = s.view(p).interlude.as_ref().map(|i| {
+                let i = &i.record;
+                html! {
+                    <div class="interlude" data-step={i.step.to_string()} data-cost={format!("{:.1}", i.cost)}>
+                        <span class="hint">{ format!("then the {}, free, readied the world ({:.1} s, not this task's cost):", i.robot, i.cost) }</span>
+                        { plan_list(&i.plan) }
+                    </div>
+                }
+            });
             html! {
                 <li class={classes!("step", (r.help_calls > 0).then_some("has-help"))} data-step={r.step.to_string()}
                     data-cost={format!("{:.1}", r.cost)} data-ms={format!("{:.1}", r.planner_ms)} data-step-ms={format!("{:.1}", s.ms)}>
@@ -388,6 +408,7 @@ pub fn policies(model: &Model, link: &Scope<App>) -> Html {
                         { for beforehand }
                         { plan_list(&r.plan) }
                         { for afterwards }
+                        { for interlude }
                     </details>
                 </li>
             }

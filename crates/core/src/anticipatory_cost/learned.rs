@@ -189,16 +189,28 @@ impl LearnedEstimator {
         world: &World,
         model_bytes: &mut dyn FnMut(&str) -> Option<Vec<u8>>,
     ) -> Result<LearnedEstimator, CoreError> {
+        Self::for_robots(world, &world.robot_ids(), model_bytes)
+    }
+
+    /// As [`LearnedEstimator::from_models`], for `robots` of `world` only: a session estimates
+    /// only the robots present, and each model takes tens of milliseconds to load (hundreds
+    /// in a browser's freshly compiled module).
+    pub fn for_robots(
+        world: &World,
+        robots: &[String],
+        model_bytes: &mut dyn FnMut(&str) -> Option<Vec<u8>>,
+    ) -> Result<LearnedEstimator, CoreError> {
         let mut models = HashMap::new();
-        for id in world.robot_ids() {
-            let bytes = model_bytes(&id).ok_or_else(|| CoreError::Model {
+        for id in robots {
+            world.robot(id)?;
+            let bytes = model_bytes(id).ok_or_else(|| CoreError::Model {
                 robot: id.clone(),
                 reason: format!(
                     "not in this build and not given (it would be {})",
-                    model_path(world.kind, &id)
+                    model_path(world.kind, id)
                 ),
             })?;
-            models.insert(id.clone(), RobotModel::from_bytes(world.kind, &id, &bytes)?);
+            models.insert(id.clone(), RobotModel::from_bytes(world.kind, id, &bytes)?);
         }
         Ok(LearnedEstimator { world: world.clone(), models })
     }
@@ -232,11 +244,21 @@ impl Estimator for LearnedEstimator {
         let mask = vec![1.0; b * n];
         let mut per_robot = Vec::with_capacity(robots.len());
         for r in robots {
-            let model = self.models.get(r).ok_or_else(|| CoreError::UnknownRobot {
-                id: r.clone(),
-                world: self.world.kind.name().to_string(),
-                known: self.world.robot_ids().join(", "),
-            })?;
+            let model = match self.models.get(r) {
+                Some(m) => m,
+                None => {
+                    self.world.robot(r)?;
+                    let mut loaded: Vec<&str> = self.models.keys().map(String::as_str).collect();
+                    loaded.sort_unstable();
+                    return Err(CoreError::Model {
+                        robot: r.clone(),
+                        reason: format!(
+                            "not loaded: this estimator has the models of {} only",
+                            loaded.join(", ")
+                        ),
+                    });
+                }
+            };
             per_robot.push(model.run(b, n, &x, &adj, &mask)?);
         }
         // The models answer in seconds; estimators speak in plan-cost units.
@@ -246,7 +268,27 @@ impl Estimator for LearnedEstimator {
 
 #[cfg(test)]
 mod tests {
-    use super::within_parity;
+    use super::*;
+
+    #[cfg(feature = "shipped-models")]
+    #[test]
+    fn an_estimator_for_some_robots_loads_theirs_and_names_the_others() {
+        let world = World::generate(WorldKind::Restaurant, 1);
+        let present = vec!["cook".to_string(), "server".to_string()];
+        let bytes = &mut |r: &str| shipped_model(world.kind, r).map(<[u8]>::to_vec);
+        let mut some = LearnedEstimator::for_robots(&world, &present, bytes).unwrap();
+        let mut all = LearnedEstimator::shipped(&world).unwrap();
+        let state = world.initial_state(&world.robot_ids()).unwrap();
+        let states = std::slice::from_ref(&state);
+        assert_eq!(
+            some.anticipatory_costs(states, &present).unwrap(),
+            all.anticipatory_costs(states, &present).unwrap()
+        );
+        let err = some.anticipatory_costs(states, &["cleaner".to_string()]).unwrap_err().to_string();
+        assert!(err.contains("cleaner") && err.contains("has the models of cook, server only"), "{err}");
+        let err = LearnedEstimator::for_robots(&world, &["waiter".to_string()], bytes).err().unwrap();
+        assert!(err.to_string().contains("unknown robot `waiter`"), "{err}");
+    }
 
     #[test]
     fn parity_scales_with_the_value_and_refuses_what_is_not_finite() {

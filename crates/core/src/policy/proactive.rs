@@ -90,6 +90,12 @@ impl Proactive {
         })
     }
 
+    /// Restarts the helper's random draws from `seed`: a session seeds each interlude from its
+    /// step, so that stepping back and forth, or replaying a link, anneals the same way.
+    pub fn reseed(&mut self, seed: u64) {
+        self.rng = rng(seed, 11);
+    }
+
     fn value(&mut self, state: &State) -> Result<f64, CoreError> {
         let v = self.estimator.anticipatory_costs(std::slice::from_ref(state), &self.serves)?;
         Ok(v[0].iter().sum())

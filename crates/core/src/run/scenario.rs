@@ -5,7 +5,9 @@
 //! `w=restaurant&s=3&r=cook.server.cleaner&e=mvo:pan1:sink;set:pan1:dirty:1&t=cook:make-pasta;server:serve-food:table1`
 //!
 //! and `&est=oracle` when the anticipatory policies use the exact estimator instead of the
-//! learned one (the default).
+//! learned one (the default); `&free=cleaner` when a robot present is given no tasks and instead
+//! readies the courteous world between tasks (Sec. VI's proactive Cleaner, see
+//! [`crate::run::session`]).
 
 use crate::anticipatory_cost::EstimatorKind;
 use crate::error::CoreError;
@@ -31,6 +33,9 @@ pub struct Scenario {
     pub tasks: Vec<Task>,
     /// The anticipatory policies' estimator.
     pub estimator: EstimatorKind,
+    /// A robot present that is given no tasks and acts proactively instead.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub free: Option<String>,
 }
 
 /// The most edits a scenario may carry: a kitchen is built with tens; thousands of added
@@ -44,7 +49,20 @@ impl Scenario {
     /// The generated world of `kind` for `seed`, unedited, with every robot present and no tasks.
     pub fn new(kind: WorldKind, seed: u64) -> Scenario {
         let robots = World::generate(kind, seed).robot_ids();
-        Scenario { kind, seed, edits: Vec::new(), robots, tasks: Vec::new(), estimator: DEFAULT_ESTIMATOR }
+        Scenario {
+            kind,
+            seed,
+            edits: Vec::new(),
+            robots,
+            tasks: Vec::new(),
+            estimator: DEFAULT_ESTIMATOR,
+            free: None,
+        }
+    }
+
+    /// The robots present that receive tasks: all but the free one.
+    pub fn tasked(&self) -> Vec<String> {
+        self.robots.iter().filter(|r| self.free.as_ref() != Some(*r)).cloned().collect()
     }
 
     /// The edited world. An edit that fails is named by its position.
@@ -66,7 +84,29 @@ impl Scenario {
         for r in &self.robots {
             world.robot(r)?;
         }
+        if let Some(free) = &self.free {
+            let part = format!("free={free}");
+            if !self.robots.contains(free) {
+                return Err(CoreError::Scenario {
+                    part,
+                    reason: format!("the free robot is one of those present ({})", self.robots.join(", ")),
+                });
+            }
+            if self.tasked().is_empty() {
+                return Err(CoreError::Scenario {
+                    part,
+                    reason: "a free robot readies the world for others: add a robot that is given tasks"
+                        .into(),
+                });
+            }
+        }
         for t in &self.tasks {
+            if self.free.as_ref() == Some(&t.robot) {
+                return Err(CoreError::Scenario {
+                    part: format!("{}:{}", t.robot, t),
+                    reason: format!("`{}` is the free robot: it is given no tasks", t.robot),
+                });
+            }
             if !self.robots.contains(&t.robot) {
                 return Err(CoreError::Scenario {
                     part: format!("{}:{}", t.robot, t),
@@ -78,14 +118,16 @@ impl Scenario {
         Ok(())
     }
 
-    /// The task drawn at random for step `step` (0-based): a robot present, uniformly, then a
-    /// task by its responsibilities' probabilities. It depends only on the seed and the step.
+    /// The task drawn at random for step `step` (0-based): a robot present and not free,
+    /// uniformly, then a task by its responsibilities' probabilities. It depends only on the
+    /// seed and the step.
     pub fn draw_task(&self, world: &World, step: usize) -> Result<Task, CoreError> {
-        if self.robots.is_empty() {
+        let tasked = self.tasked();
+        if tasked.is_empty() {
             return Err(CoreError::NoRobots);
         }
         let r = &mut rng(self.seed, 1000 + step as u64);
-        let robot = &self.robots[r.random_range(0..self.robots.len())];
+        let robot = &tasked[r.random_range(0..tasked.len())];
         Ok(world.responsibilities(robot)?.draw(r.random::<f64>()).clone())
     }
 
@@ -103,6 +145,9 @@ impl Scenario {
         if self.estimator != DEFAULT_ESTIMATOR {
             out.push_str(&format!("&est={}", self.estimator));
         }
+        if let Some(free) = &self.free {
+            out.push_str(&format!("&free={free}"));
+        }
         out
     }
 
@@ -117,6 +162,7 @@ impl Scenario {
         let (mut kind, mut seed, mut robots, mut edits, mut tasks) =
             (None, None, None, Vec::new(), Vec::new());
         let mut estimator = DEFAULT_ESTIMATOR;
+        let mut free = None;
         let mut keys: Vec<&str> = Vec::new();
         for pair in text.split('&').filter(|p| !p.is_empty()) {
             let (key, value) = pair.split_once('=').ok_or_else(|| bad(pair, "expected key=value"))?;
@@ -167,10 +213,17 @@ impl Scenario {
                     estimator =
                         value.parse().map_err(|_| bad(pair, "the estimator is `learned` or `oracle`"))?
                 }
+                "free" => {
+                    if !is_name(value) {
+                        return Err(bad(pair, "the free robot is one robot's name"));
+                    }
+                    free = Some(value.to_string())
+                }
                 _ => {
                     return Err(bad(
                         pair,
-                        "keys are w (world), s (seed), r (robots), e (edits), t (tasks), est (estimator)",
+                        "keys are w (world), s (seed), r (robots), e (edits), t (tasks), est (estimator), \
+                         free (a robot given no tasks)",
                     ))
                 }
             }
@@ -181,7 +234,7 @@ impl Scenario {
             Some(r) => r,
             None => World::generate(kind, seed).robot_ids(),
         };
-        Ok(Scenario { kind, seed, edits, robots, tasks, estimator })
+        Ok(Scenario { kind, seed, edits, robots, tasks, estimator, free })
     }
 }
 
@@ -253,6 +306,7 @@ mod tests {
             ("w=restaurant&w=home&s=1", "`w` is given twice"),
             ("w=home&s=1&r=kitchen.liv ing", "`liv ing` is not a robot name"),
             ("w=home&s=1&t=kitchen:tidy up", "each a name of letters"),
+            ("w=home&s=1&free=a.b", "the free robot is one robot's name"),
         ] {
             let err = Scenario::decode(text).unwrap_err().to_string();
             assert!(err.contains(says), "{text}: {err}");
@@ -280,6 +334,29 @@ mod tests {
         assert!(s.check(&w).unwrap_err().to_string().contains("not among the responsibilities"));
         let s = Scenario::decode("w=restaurant&s=1&e=mvo:bowl1:sink;rmf:stove").unwrap();
         assert!(s.world().unwrap_err().to_string().contains("(edit 2)"));
+        for (text, says) in [
+            ("w=restaurant&s=1&r=cook.server&free=cleaner", "the free robot is one of those present"),
+            ("w=restaurant&s=1&r=cleaner&free=cleaner", "add a robot that is given tasks"),
+            ("w=restaurant&s=1&free=cleaner&t=cleaner:clean-item:pan", "`cleaner` is the free robot"),
+        ] {
+            let s = Scenario::decode(text).unwrap();
+            let err = s.check(&w).unwrap_err().to_string();
+            assert!(err.contains(says), "{text}: {err}");
+        }
+    }
+
+    #[test]
+    fn a_free_robot_round_trips_and_is_never_drawn_a_task() {
+        let text = "w=restaurant&s=5&r=cook.server.cleaner&free=cleaner";
+        let s = Scenario::decode(text).unwrap();
+        assert_eq!(s.free.as_deref(), Some("cleaner"));
+        assert_eq!(s.tasked(), ["cook", "server"]);
+        assert_eq!(s.encode(), text);
+        let w = s.world().unwrap();
+        s.check(&w).unwrap();
+        let robots: Vec<String> = (0..40).map(|i| s.draw_task(&w, i).unwrap().robot).collect();
+        assert!(!robots.contains(&"cleaner".to_string()), "{robots:?}");
+        assert!(robots.contains(&"cook".to_string()) && robots.contains(&"server".to_string()));
     }
 
     #[test]

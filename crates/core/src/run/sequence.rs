@@ -316,7 +316,8 @@ pub struct Stepped {
     pub next: State,
 }
 
-fn record(
+/// What `robot` planning `task` as `d` comes to, as a step's record.
+pub(crate) fn record(
     grounded: &courtesy_planner::Grounded,
     step: usize,
     robot: &str,

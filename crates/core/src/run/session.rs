@@ -2,15 +2,22 @@
 //! and each policy plans them in its own copy of the world, so the copies diverge. What the web
 //! app steps, and what `courtesy simulate --scenario` replays.
 //!
-//! Unlike a benchmark sequence, a session has no known end: every robot present counts as one
-//! that will receive tasks, and no task is the last (none is planned myopically for that reason).
+//! Unlike a benchmark sequence, a session has no known end: every robot present but a free one
+//! (below) counts as one that will receive tasks, and no task is the last (none is planned
+//! myopically for that reason).
+//!
+//! A *free* robot (Sec. VI's proactive Cleaner): present, given no tasks, and
+//! after every [`ProactiveOptions::every`] tasks spending its budget readying the courteous
+//! world for the others. In the myopic and selfish worlds it stays idle, as the paper says such
+//! robots would; either way it can still be called for help.
 
 use crate::anticipatory_cost::{Estimator, EstimatorKind, Shared};
 use crate::error::CoreError;
 use crate::focused_sampling::SamplingOptions;
-use crate::policy::{Policy, PolicyKind};
+use crate::policy::proactive::{Proactive, ProactiveOptions};
+use crate::policy::{Interlude, Policy, PolicyKind};
 use crate::run::scenario::Scenario;
-use crate::run::sequence::{Frame, StepRecord};
+use crate::run::sequence::{self, StepRecord};
 use crate::world::task::Task;
 use crate::world::World;
 use courtesy_planner::{Grounded, State};
@@ -28,6 +35,51 @@ pub struct StepView {
     pub trajectory: Vec<Vec<String>>,
     /// The courteous/selfish candidates' terminal states, in the order of `record.candidates`.
     pub candidate_ends: Vec<Vec<String>>,
+    /// What the free robot did after the task, if it acted.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub interlude: Option<InterludeView>,
+}
+
+/// What a free robot did between two tasks, with what it takes to show it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct InterludeView {
+    /// Its plan (task `prepare`; its cost is the free robot's, not the task's).
+    pub record: StepRecord,
+    /// The true facts after each action (the first entry: before it, once the world has done
+    /// what it does after a task, e.g. the diners ate).
+    pub trajectory: Vec<Vec<String>>,
+}
+
+/// One state the map can show of a step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StepFrame<'a> {
+    /// Before the plan.
+    Start,
+    /// After this action of the plan.
+    Plan(&'a str),
+    /// After the task, before the free robot acts.
+    Between,
+    /// After this action of the free robot.
+    Interlude(&'a str),
+}
+
+impl StepView {
+    /// The states a step goes through, each with what led to it: the plan's, then the
+    /// interlude's. The last is the world after the step.
+    pub fn frames(&self) -> Vec<(StepFrame<'_>, &[String])> {
+        let plan = self.record.plan.iter().map(|a| StepFrame::Plan(a.as_str()));
+        let mut out: Vec<(StepFrame<'_>, &[String])> = std::iter::once(StepFrame::Start)
+            .chain(plan)
+            .zip(self.trajectory.iter().map(Vec::as_slice))
+            .collect();
+        if let Some(i) = &self.interlude {
+            let acts = i.record.plan.iter().map(|a| StepFrame::Interlude(a.as_str()));
+            out.extend(
+                std::iter::once(StepFrame::Between).chain(acts).zip(i.trajectory.iter().map(Vec::as_slice)),
+            );
+        }
+        out
+    }
 }
 
 struct Track {
@@ -44,6 +96,10 @@ pub struct Session {
     world: World,
     grounded: Arc<Grounded>,
     present: Vec<String>,
+    /// The robots present that receive tasks (all but the free one).
+    tasked: Vec<String>,
+    /// The free robot readying the courteous world, if there is one.
+    helper: Option<Proactive>,
     tracks: Vec<Track>,
 }
 
@@ -70,11 +126,36 @@ impl Session {
         make_estimator: &mut MakeEstimator<'_>,
         sampling: SamplingOptions,
     ) -> Result<Session, CoreError> {
+        Self::with_free_robot(world, present, None, policies, make_estimator, sampling)
+    }
+
+    /// As [`Session::with_estimator`], with `free` (one of `present`) given no tasks and
+    /// readying the courteous world between them, judging states with the same estimator.
+    pub fn with_free_robot(
+        world: World,
+        present: Vec<String>,
+        free: Option<&str>,
+        policies: &[PolicyKind],
+        make_estimator: &mut MakeEstimator<'_>,
+        sampling: SamplingOptions,
+    ) -> Result<Session, CoreError> {
         if present.is_empty() {
             return Err(CoreError::NoRobots);
         }
         for r in &present {
             world.robot(r)?;
+        }
+        let tasked: Vec<String> = present.iter().filter(|r| Some(r.as_str()) != free).cloned().collect();
+        if let Some(free) = free {
+            let bad = |reason: String| CoreError::Scenario { part: format!("free={free}"), reason };
+            if !present.iter().any(|r| r == free) {
+                return Err(bad(format!("the free robot is one of those present ({})", present.join(", "))));
+            }
+            if tasked.is_empty() {
+                return Err(bad(
+                    "a free robot readies the world for others: add a robot that is given tasks".into(),
+                ));
+            }
         }
         let grounded = world.grounded()?;
         let start = world.initial_state(&present)?;
@@ -92,7 +173,29 @@ impl Session {
             let policy = kind.build(estimator, &sampling)?;
             tracks.push(Track { policy, states: vec![start.clone()] });
         }
-        Ok(Session { world, grounded, present, tracks })
+        let helper = match (free, &shared) {
+            (Some(robot), Some(shared)) if policies.contains(&PolicyKind::Courteous) => {
+                let estimator = Box::new(shared.clone());
+                // Its seed is replaced before every interlude (see `interlude_seed`).
+                Some(Proactive::new(&world, robot, &tasked, estimator, ProactiveOptions::default(), 0)?)
+            }
+            _ => None,
+        };
+        Ok(Session { world, grounded, present, tasked, helper, tracks })
+    }
+
+    /// The session of `scenario`'s world, robots and free robot, no task stepped yet; the
+    /// anticipatory policies estimate with what `make_estimator` builds.
+    pub fn of_scenario(
+        scenario: &Scenario,
+        policies: &[PolicyKind],
+        make_estimator: &mut MakeEstimator<'_>,
+        sampling: SamplingOptions,
+    ) -> Result<Session, CoreError> {
+        let world = scenario.world()?;
+        scenario.check(&world)?;
+        let free = scenario.free.as_deref();
+        Self::with_free_robot(world, scenario.robots.clone(), free, policies, make_estimator, sampling)
     }
 
     /// The session of `scenario` with its tasks already stepped (all policies).
@@ -101,10 +204,8 @@ impl Session {
         policies: &[PolicyKind],
         sampling: SamplingOptions,
     ) -> Result<(Session, Vec<Vec<StepView>>), CoreError> {
-        let world = scenario.world()?;
-        scenario.check(&world)?;
         let mut session =
-            Session::new(world, scenario.robots.clone(), policies, scenario.estimator, sampling)?;
+            Session::of_scenario(scenario, policies, &mut |w| scenario.estimator.build(w), sampling)?;
         let steps = scenario.tasks.iter().map(|t| session.step(t)).collect::<Result<Vec<_>, _>>()?;
         Ok((session, steps))
     }
@@ -163,12 +264,18 @@ impl Session {
                 reason: format!("`{}` is not present (present: {})", task.robot, self.present.join(", ")),
             });
         }
+        if !self.tasked.contains(&task.robot) {
+            return Err(CoreError::Scenario {
+                part: task.to_string(),
+                reason: format!("`{}` is the free robot: it is given no tasks", task.robot),
+            });
+        }
         self.world.task(&task.robot, &task.id, &task.args)?;
-        let frame = Frame {
+        let frame = sequence::Frame {
             world: &self.world,
             grounded: &self.grounded,
             present: &self.present,
-            tasked: &self.present,
+            tasked: &self.tasked,
         };
         let t = &mut self.tracks[track];
         let state = t.states.last().expect("a track has a state").clone();
@@ -187,8 +294,35 @@ impl Session {
         let record = stepped.record;
         let candidate_ends =
             record.candidates.iter().map(|c| self.world.describe(&c.end)).collect::<Result<Vec<_>, _>>()?;
-        t.states.push(stepped.next);
-        Ok(StepView { policy: t.policy.kind(), record, trajectory, candidate_ends })
+        let mut next = stepped.next;
+        let mut interlude = None;
+        if let Some(helper) = self.helper.as_mut().filter(|_| t.policy.kind() == PolicyKind::Courteous) {
+            helper.reseed(interlude_seed(self.world.seed, number));
+            let start = self.world.with_acting(&next, helper.robot())?;
+            let clock = web_time::Instant::now();
+            if let Some(d) = helper.after_task(number, &start)? {
+                let ms = clock.elapsed().as_secs_f64() * 1e3;
+                let mut s = start;
+                let mut frames = vec![self.world.describe(&s)?];
+                for &op in &d.plan.ops {
+                    s = g.operators[op as usize].apply(&s);
+                    frames.push(self.world.describe(&s)?);
+                }
+                let robot = helper.robot();
+                let record = sequence::record(&self.grounded, number, robot, "prepare".into(), &d, ms);
+                interlude = Some(InterludeView { record, trajectory: frames });
+                next = d.end;
+            }
+        }
+        t.states.push(next);
+        Ok(StepView { policy: t.policy.kind(), record, trajectory, candidate_ends, interlude })
+    }
+
+    /// Takes back the last step of policy `track` alone (after a step that failed part way
+    /// through the policies, so that all are at the same step again); false if it had none.
+    pub fn undo_track(&mut self, track: usize) -> bool {
+        let states = &mut self.tracks[track].states;
+        states.len() > 1 && states.pop().is_some()
     }
 
     /// Takes back the last step of every policy; false if there was none.
@@ -203,6 +337,12 @@ impl Session {
         }
         true
     }
+}
+
+/// The free robot's random draws after task `step` of a world seeded `seed`: from the step, so
+/// that undoing and stepping again, or replaying the scenario, gives the same interlude.
+fn interlude_seed(seed: u64, step: usize) -> u64 {
+    seed ^ ((step as u64) << 32)
 }
 
 #[cfg(test)]
@@ -287,6 +427,47 @@ mod tests {
                 assert_eq!((v.cost, &v.plan), (step.cost, &step.plan), "{kind}, step {}", i + 1);
             }
         }
+    }
+
+    /// The free robot acts in the courteous world only, after every second task, seeded by
+    /// the step: stepping back and again gives the same interlude.
+    #[test]
+    fn a_free_robot_readies_the_courteous_world_every_second_task() {
+        // Every pan dirty at the sink (the scenario of Fig. 6's lesson in the page).
+        let text = "w=restaurant&s=1&r=cook.server.cleaner&free=cleaner\
+            &e=mvo:pan1:sink;set:pan1:dirty:1;mvo:pan2:sink;set:pan2:dirty:1;mvo:pan3:sink;set:pan3:dirty:1\
+            &t=cook:make-coffee;server:serve-coffee:table1";
+        let scenario = Scenario::decode(text).unwrap();
+        let (mut s, steps) = Session::replay(&scenario, &POLICIES, SamplingOptions::default()).unwrap();
+        assert!(steps[0].iter().all(|v| v.interlude.is_none()), "after one task");
+        let [myopic, selfish, courteous] = [&steps[1][0], &steps[1][1], &steps[1][2]];
+        assert!(myopic.interlude.is_none() && selfish.interlude.is_none());
+        let view = courteous.interlude.clone().expect("the free cleaner acts after the second task");
+        let interlude = &view.record;
+        assert_eq!((interlude.robot.as_str(), interlude.step), ("cleaner", 2));
+        assert!(interlude.cost > 0.0 && interlude.cost <= 100.0, "{}", interlude.cost);
+        assert!(
+            interlude.plan.iter().all(|a| a.split_whitespace().nth(1) == Some("cleaner")),
+            "{interlude:?}"
+        );
+        assert_eq!(courteous.trajectory.len(), courteous.record.plan.len() + 1);
+        assert_eq!(view.trajectory.len(), interlude.plan.len() + 1);
+        let frames = courteous.frames();
+        assert_eq!(frames.len(), courteous.trajectory.len() + view.trajectory.len());
+        assert_eq!(frames[courteous.trajectory.len()].0, StepFrame::Between);
+        assert_eq!(frames.last().unwrap().0, StepFrame::Interlude(interlude.plan.last().unwrap()));
+        let track = s.track(PolicyKind::Courteous).unwrap();
+        assert_eq!(s.facts(track).unwrap(), frames.last().unwrap().1);
+        assert_ne!(courteous.trajectory.last(), view.trajectory.last(), "the cleaner changed something");
+        let task = scenario.tasks[1].clone();
+        assert!(s.undo());
+        let again = s.step(&task).unwrap();
+        assert_eq!(again[2].interlude.as_ref().map(|i| &i.record.plan), Some(&interlude.plan));
+        assert!(s.undo_track(0) && s.undo_track(1) && s.undo_track(2));
+        assert_eq!(s.steps(), 1);
+        assert!(s.undo_track(0) && !s.undo_track(0), "a track's first state stays");
+        let err = s.step(&s.world().task("cleaner", "clear-containers", &[]).unwrap()).unwrap_err();
+        assert!(err.to_string().contains("`cleaner` is the free robot"), "{err}");
     }
 
     #[test]
