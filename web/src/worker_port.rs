@@ -2,6 +2,10 @@
 //! `serde-wasm-bindgen`, and tells a callback each answer, or in words why there was none. The
 //! robots' engine ([`crate::app`]) and the PDDL playground ([`crate::playground::page`]) each
 //! talk to their own worker through one.
+//!
+//! The first message a worker gets is the page's own compiled WebAssembly module: the worker
+//! instantiates it rather than fetching and compiling the 11 MB module a second time (measured
+//! in `docs/web.md`).
 
 use serde::de::DeserializeOwned;
 use serde::Serialize;
@@ -39,6 +43,11 @@ impl WorkerPort {
         });
         worker.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
         worker.set_onerror(Some(on_error.as_ref().unchecked_ref()));
+        // If the module cannot be given, `worker.js` fetches it itself on the first request.
+        let module = wasm_bindgen::module();
+        if module.is_instance_of::<js_sys::WebAssembly::Module>() {
+            let _ = worker.post_message(&module);
+        }
         Ok(WorkerPort { worker, _on_message: on_message, _on_error: on_error })
     }
 
