@@ -3,7 +3,8 @@
 //! `courtesy plan`'s for the same search and heuristic; a malformed domain located where the CLI
 //! locates it and underlined in the editor; a long search showing its progress and stopped; a
 //! plan validated, and a broken one refused at the step `courtesy validate` names; the task
-//! shared by link and reopened from it.
+//! shared by link and reopened from it; a domain and a problem opened from files, and the plan
+//! downloaded as the file `courtesy plan --out` writes.
 
 use crate::e2e::{all_named, check, cli_output, save, Cli, SET_VALUE};
 use crate::webdriver::Browser;
@@ -78,6 +79,83 @@ fn cli_plan(cli: &Cli, domain: &str, problem: &str, search: &str, heuristic: &st
         &["plan", "--domain", &d, "--problem", &p, "--search", search, "--heuristic", heuristic, "--json"],
     )?;
     serde_json::from_slice(&out.stdout).map_err(|e| format!("`courtesy plan` on {problem}: {e}"))
+}
+
+/// A held-out task opened from its files (as a user picks them), planned, and its plan downloaded:
+/// the file is byte for byte what `courtesy plan --out` writes for the same options.
+fn files(cli: &Cli, b: &Browser) -> Result<Value, String> {
+    let (domain, problem, search, heuristic) = HELD_OUT[1];
+    for (which, file) in [("domain", domain), ("problem", problem)] {
+        let path = cli.root.join("tests/ipc").join(file);
+        b.keys(&format!("input[type=file][aria-label='open a {which} file']"), &path.to_string_lossy())?;
+        let script = format!("return document.getElementById('play-{which}').value === arguments[0];");
+        let want = ipc(cli, file)?.replace("\r\n", "\n");
+        b.wait_for(
+            &format!("the {which} file read into its editor"),
+            &script.replace("arguments[0]", &serde_json::to_string(&want).expect("a string")),
+            Duration::from_secs(10),
+        )?;
+    }
+    b.eval(SET_VALUE, json!(["#play-search", search]))?;
+    b.eval(SET_VALUE, json!(["#play-heuristic", heuristic]))?;
+    let (page, _) = plan(b)?;
+    check(page["outcome"] == json!("plan"), format!("{problem} opened from files: no plan: {page}"))?;
+    let dir = std::env::temp_dir().join(format!("courtesy-e2e-downloads-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
+    b.cdp(
+        "Browser.setDownloadBehavior",
+        json!({ "behavior": "allow", "downloadPath": dir.to_string_lossy() }),
+    )?;
+    b.click("#play-download")?;
+    let file = dir.join("plan.ipc");
+    let clock = Instant::now();
+    // Chromium writes `plan.ipc.crdownload` first and renames it when done.
+    while !file.exists() && clock.elapsed() < Duration::from_secs(20) {
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    let downloaded = std::fs::read(&file)
+        .map_err(|e| format!("the plan was not downloaded to {}: {e}", file.display()))?;
+    let out_file = dir.join("cli.plan");
+    let (d, p) = (format!("tests/ipc/{domain}"), format!("tests/ipc/{problem}"));
+    let out = cli_output(
+        cli,
+        &[
+            "plan",
+            "--domain",
+            &d,
+            "--problem",
+            &p,
+            "--search",
+            search,
+            "--heuristic",
+            heuristic,
+            "--out",
+            &out_file.to_string_lossy(),
+        ],
+    )?;
+    check(
+        out.status.success(),
+        format!("`courtesy plan --out` failed: {}", String::from_utf8_lossy(&out.stderr)),
+    )?;
+    let written = std::fs::read(&out_file).map_err(|e| e.to_string())?;
+    let _ = std::fs::remove_dir_all(&dir);
+    check(
+        downloaded == written,
+        format!(
+            "the downloaded plan is not `courtesy plan --out`'s:\n{}\n---\n{}",
+            String::from_utf8_lossy(&downloaded),
+            String::from_utf8_lossy(&written)
+        ),
+    )?;
+    eprintln!(
+        "e2e: playground {problem} opened from files, planned at cost {}, downloaded as `courtesy plan --out` writes it ({} bytes)",
+        page["cost"],
+        downloaded.len()
+    );
+    Ok(
+        json!({ "problem": problem, "search": search, "heuristic": heuristic, "cost": page["cost"], "opened_from_files": true, "downloaded_bytes": downloaded.len() }),
+    )
 }
 
 /// Reloads the page and waits for the new one's playground (the old page has one too: the
@@ -255,9 +333,11 @@ pub fn run(cli: &Cli, b: &Browser, base: &str, shots: &Path) -> Result<Value, St
         format!("the shared task planned to {}, not {}", again["cost"], compared[0]["cost"]),
     )?;
     eprintln!("e2e: playground link of {shared} characters reopens {problem}");
+    let opened = files(cli, b)?;
 
     Ok(json!({
         "held_out": compared,
+        "opened_and_downloaded": opened,
         "validated_cost": native["cost"],
         "refused_at_step": refused["step"],
         "error_at": [error["line"], error["column"]],

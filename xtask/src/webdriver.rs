@@ -127,6 +127,11 @@ impl Browser {
         self.cmd("POST", &format!("/element/{id}/click"), Some(json!({}))).map(|_| ())
     }
 
+    /// Runs the Chrome DevTools Protocol command `cmd` with `params` (ChromeDriver's extension).
+    pub fn cdp(&self, cmd: &str, params: Value) -> Result<Value, String> {
+        self.cmd("POST", "/goog/cdp/execute", Some(json!({ "cmd": cmd, "params": params })))
+    }
+
     /// Types `text` into what `css` selects (WebDriver key codes allowed, e.g. `\u{E014}` →).
     pub fn keys(&self, css: &str, text: &str) -> Result<(), String> {
         let id = self.find(css)?;
