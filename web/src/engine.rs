@@ -187,13 +187,10 @@ impl Engine {
             }
             Request::Check { scenario } => {
                 let world = scenario.world().map_err(text)?;
-                let unsolvable = unsolvable_tasks(&world, &scenario.robots).map_err(text)?;
                 // The free robot is given no tasks, so none of its can fail.
-                let unsolvable = unsolvable
-                    .iter()
-                    .filter(|t| scenario.free.as_ref() != Some(&t.robot))
-                    .map(|t| format!("{}: {t}", t.robot))
-                    .collect();
+                let unsolvable =
+                    unsolvable_tasks(&world, &scenario.robots, &scenario.tasked()).map_err(text)?;
+                let unsolvable = unsolvable.iter().map(|t| format!("{}: {t}", t.robot)).collect();
                 out(Response::Checked { scenario: scenario.encode(), unsolvable });
             }
             Request::Export { policy, task } => {

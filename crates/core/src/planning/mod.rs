@@ -216,13 +216,17 @@ pub fn help_calls(grounded: &Grounded, plan: &Plan) -> usize {
     plan.names(grounded.task()).iter().filter(|n| n.starts_with("(help-")).count()
 }
 
-/// The tasks of `robots` that have no plan from the world's initial state (with `robots`
-/// present): what an edit broke, to show beside it.
-pub fn unsolvable_tasks(world: &World, robots: &[String]) -> Result<Vec<Task>, CoreError> {
+/// The tasks of `tasked` robots that have no plan from the world's initial state (with
+/// `present` robots there to help): what an edit broke, to show beside it.
+pub fn unsolvable_tasks(
+    world: &World,
+    present: &[String],
+    tasked: &[String],
+) -> Result<Vec<Task>, CoreError> {
     let grounded = world.grounded()?;
-    let init = world.initial_state(robots)?;
+    let init = world.initial_state(present)?;
     let mut out = Vec::new();
-    for robot in robots {
+    for robot in tasked {
         let start = world.with_acting(&init, robot)?;
         for (task, _) in &world.responsibilities(robot)?.tasks {
             if plan_task(&grounded, &start, &world.goal(task)?).is_err() {
@@ -248,14 +252,18 @@ mod tests {
         let w = World::generate(WorldKind::Restaurant, 1);
         let robots = vec!["cleaner".to_string()];
         let is_clean_pans = |t: &Task| t.id == "clean-item" && t.args == ["pan"];
-        assert!(!unsolvable_tasks(&w, &robots).unwrap().iter().any(is_clean_pans));
+        assert!(!unsolvable_tasks(&w, &robots, &robots).unwrap().iter().any(is_clean_pans));
         // Every pan on the high shelf and the Cook absent: nobody can bring one down to wash it.
         let mut dirty = w.clone();
         for p in w.objects.iter().filter(|o| o.class == "pan") {
             dirty = apply(&dirty, &edit(&format!("mvo:{}:high-shelf", p.name))).unwrap();
             dirty = apply(&dirty, &edit(&format!("set:{}:dirty:1", p.name))).unwrap();
         }
-        let broken = unsolvable_tasks(&dirty, &robots).unwrap();
+        let broken = unsolvable_tasks(&dirty, &robots, &robots).unwrap();
         assert!(broken.iter().any(is_clean_pans), "{broken:?}");
+        // The same cleaner present but given no tasks (a free robot): none of its are listed.
+        let with_server = vec!["server".to_string(), "cleaner".to_string()];
+        let broken = unsolvable_tasks(&dirty, &with_server, &with_server[..1]).unwrap();
+        assert!(broken.iter().all(|t| t.robot == "server"), "{broken:?}");
     }
 }

@@ -62,7 +62,7 @@ impl Scenario {
 
     /// The robots present that receive tasks: all but the free one.
     pub fn tasked(&self) -> Vec<String> {
-        self.robots.iter().filter(|r| self.free.as_ref() != Some(*r)).cloned().collect()
+        without(&self.robots, self.free.as_deref())
     }
 
     /// The edited world. An edit that fails is named by its position.
@@ -84,28 +84,10 @@ impl Scenario {
         for r in &self.robots {
             world.robot(r)?;
         }
-        if let Some(free) = &self.free {
-            let part = format!("free={free}");
-            if !self.robots.contains(free) {
-                return Err(CoreError::Scenario {
-                    part,
-                    reason: format!("the free robot is one of those present ({})", self.robots.join(", ")),
-                });
-            }
-            if self.tasked().is_empty() {
-                return Err(CoreError::Scenario {
-                    part,
-                    reason: "a free robot readies the world for others: add a robot that is given tasks"
-                        .into(),
-                });
-            }
-        }
+        tasked_beside(&self.robots, self.free.as_deref())?;
         for t in &self.tasks {
             if self.free.as_ref() == Some(&t.robot) {
-                return Err(CoreError::Scenario {
-                    part: format!("{}:{}", t.robot, t),
-                    reason: format!("`{}` is the free robot: it is given no tasks", t.robot),
-                });
+                return Err(given_to_free_robot(format!("{}:{}", t.robot, t), &t.robot));
             }
             if !self.robots.contains(&t.robot) {
                 return Err(CoreError::Scenario {
@@ -236,6 +218,34 @@ impl Scenario {
         };
         Ok(Scenario { kind, seed, edits, robots, tasks, estimator, free })
     }
+}
+
+/// `robots` but `free`.
+fn without(robots: &[String], free: Option<&str>) -> Vec<String> {
+    robots.iter().filter(|r| Some(r.as_str()) != free).cloned().collect()
+}
+
+/// The robots of `robots` (those present) that receive tasks when `free`, if any, is given none;
+/// an error naming `free=` if it is not present or would leave no robot to be given tasks.
+pub(crate) fn tasked_beside(robots: &[String], free: Option<&str>) -> Result<Vec<String>, CoreError> {
+    let tasked = without(robots, free);
+    if let Some(free) = free {
+        let bad = |reason: String| CoreError::Scenario { part: format!("free={free}"), reason };
+        if !robots.iter().any(|r| r == free) {
+            return Err(bad(format!("the free robot is one of those present ({})", robots.join(", "))));
+        }
+        if tasked.is_empty() {
+            return Err(bad(
+                "a free robot readies the world for others: add a robot that is given tasks".into()
+            ));
+        }
+    }
+    Ok(tasked)
+}
+
+/// The error for `part`, a task given to the free robot `robot`.
+pub(crate) fn given_to_free_robot(part: String, robot: &str) -> CoreError {
+    CoreError::Scenario { part, reason: format!("`{robot}` is the free robot: it is given no tasks") }
 }
 
 /// `robot:task[:arg...]`.

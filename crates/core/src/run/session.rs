@@ -16,7 +16,7 @@ use crate::error::CoreError;
 use crate::focused_sampling::SamplingOptions;
 use crate::policy::proactive::{Proactive, ProactiveOptions};
 use crate::policy::{Interlude, Policy, PolicyKind};
-use crate::run::scenario::Scenario;
+use crate::run::scenario::{given_to_free_robot, tasked_beside, Scenario};
 use crate::run::sequence::{self, StepRecord};
 use crate::world::task::Task;
 use crate::world::World;
@@ -145,18 +145,7 @@ impl Session {
         for r in &present {
             world.robot(r)?;
         }
-        let tasked: Vec<String> = present.iter().filter(|r| Some(r.as_str()) != free).cloned().collect();
-        if let Some(free) = free {
-            let bad = |reason: String| CoreError::Scenario { part: format!("free={free}"), reason };
-            if !present.iter().any(|r| r == free) {
-                return Err(bad(format!("the free robot is one of those present ({})", present.join(", "))));
-            }
-            if tasked.is_empty() {
-                return Err(bad(
-                    "a free robot readies the world for others: add a robot that is given tasks".into(),
-                ));
-            }
-        }
+        let tasked = tasked_beside(&present, free)?;
         let grounded = world.grounded()?;
         let start = world.initial_state(&present)?;
         // One estimator for both anticipatory policies: the oracle's cache then serves both.
@@ -265,10 +254,7 @@ impl Session {
             });
         }
         if !self.tasked.contains(&task.robot) {
-            return Err(CoreError::Scenario {
-                part: task.to_string(),
-                reason: format!("`{}` is the free robot: it is given no tasks", task.robot),
-            });
+            return Err(given_to_free_robot(task.to_string(), &task.robot));
         }
         self.world.task(&task.robot, &task.id, &task.args)?;
         let frame = sequence::Frame {
@@ -281,16 +267,9 @@ impl Session {
         let state = t.states.last().expect("a track has a state").clone();
         let number = t.states.len();
         let stepped = frame.step(&state, task, t.policy.as_mut(), number, false)?;
-        let g = self.grounded.task();
         let (first, _) = self.world.start_of(&self.world.with_acting(&state, &task.robot)?, task)?;
-        let mut trajectory = vec![self.world.describe(&first)?];
-        if let Some(d) = &stepped.decision {
-            let mut s = first.clone();
-            for &op in &d.plan.ops {
-                s = g.operators[op as usize].apply(&s);
-                trajectory.push(self.world.describe(&s)?);
-            }
-        }
+        let ops = stepped.decision.as_ref().map_or(&[][..], |d| &d.plan.ops[..]);
+        let trajectory = described_states(&self.world, &self.grounded, first, ops)?;
         let record = stepped.record;
         let candidate_ends =
             record.candidates.iter().map(|c| self.world.describe(&c.end)).collect::<Result<Vec<_>, _>>()?;
@@ -302,12 +281,7 @@ impl Session {
             let clock = web_time::Instant::now();
             if let Some(d) = helper.after_task(number, &start)? {
                 let ms = clock.elapsed().as_secs_f64() * 1e3;
-                let mut s = start;
-                let mut frames = vec![self.world.describe(&s)?];
-                for &op in &d.plan.ops {
-                    s = g.operators[op as usize].apply(&s);
-                    frames.push(self.world.describe(&s)?);
-                }
+                let frames = described_states(&self.world, &self.grounded, start, &d.plan.ops)?;
                 let robot = helper.robot();
                 let record = sequence::record(&self.grounded, number, robot, "prepare".into(), &d, ms);
                 interlude = Some(InterludeView { record, trajectory: frames });
@@ -337,6 +311,23 @@ impl Session {
         }
         true
     }
+}
+
+/// The true facts from `start` and after each of `ops` applied in turn.
+fn described_states(
+    world: &World,
+    grounded: &Grounded,
+    start: State,
+    ops: &[courtesy_planner::OpId],
+) -> Result<Vec<Vec<String>>, CoreError> {
+    let operators = &grounded.task().operators;
+    let mut s = start;
+    let mut out = vec![world.describe(&s)?];
+    for &op in ops {
+        s = operators[op as usize].apply(&s);
+        out.push(world.describe(&s)?);
+    }
+    Ok(out)
 }
 
 /// The free robot's random draws after task `step` of a world seeded `seed`: from the step, so
