@@ -319,6 +319,29 @@ pub fn run(cli: &Cli, dist: &Path, shots: &Path) -> Result<(), String> {
     Ok(())
 }
 
+/// The page's timing marks, in the order of [`MARKS`], with what each says.
+const MARKS: [(&str, &str); 4] = [
+    ("courtesy-wasm", "its module loaded"),
+    ("courtesy-rendered", "itself drawn"),
+    ("courtesy-interactive", "itself interactive"),
+    ("courtesy-loaded", "its first lesson planned"),
+];
+
+/// When the page set each of [`MARKS`], in ms; an error names a mark it never set.
+fn marks(b: &Browser) -> Result<[f64; 4], String> {
+    let names: Vec<&str> = MARKS.iter().map(|(name, _)| *name).collect();
+    let v = b.eval(
+        "return arguments[0].map(n => { const m = performance.getEntriesByName(n)[0]; return m ? m.startTime : null; });",
+        json!([names]),
+    )?;
+    let v: Vec<Option<f64>> = serde_json::from_value(v).map_err(|e| format!("the page's marks: {e}"))?;
+    let mut out = [0.0; 4];
+    for (i, (at, (_, said))) in v.iter().zip(MARKS).enumerate() {
+        out[i] = at.ok_or_else(|| format!("the page never marked {said}"))?;
+    }
+    Ok(out)
+}
+
 /// How many more times the page is loaded for its timings, each in a fresh browser (its own
 /// empty profile, so nothing is cached).
 const COLD_LOADS: usize = 5;
@@ -326,25 +349,16 @@ const COLD_LOADS: usize = 5;
 /// The page's marks (module loaded, drawn, interactive, first lesson planned, in ms) on each of
 /// [`COLD_LOADS`] loads in a fresh browser, and their medians and ranges.
 fn cold_loads(port: u16, chromium: &str, base: &str) -> Result<Value, String> {
-    const MARKS: [&str; 4] =
-        ["courtesy-wasm", "courtesy-rendered", "courtesy-interactive", "courtesy-loaded"];
-    let mut runs: Vec<Vec<f64>> = Vec::new();
+    let mut runs: Vec<[f64; 4]> = Vec::new();
     for _ in 0..COLD_LOADS {
         let b = Browser::open(port, chromium, 1400, 1300)?;
-        let marks = b.goto(base).and_then(|()| wait_ready(&b)).and_then(|()| {
-            b.eval(
-                "return arguments[0].map(n => { const m = performance.getEntriesByName(n)[0]; return m ? m.startTime : null; });",
-                json!([MARKS]),
-            )
-        });
+        let marked = b.goto(base).and_then(|()| wait_ready(&b)).and_then(|()| marks(&b));
         b.close();
-        let marks: Vec<Option<f64>> =
-            serde_json::from_value(marks?).map_err(|e| format!("the page's marks: {e}"))?;
-        let marks: Option<Vec<f64>> = marks.into_iter().collect();
-        runs.push(marks.ok_or("a fresh load did not set every mark")?);
+        runs.push(marked.map_err(|e| format!("a fresh load: {e}"))?);
     }
+    let names: Vec<&str> = MARKS.iter().map(|(name, _)| *name).collect();
     let mut summary = serde_json::Map::new();
-    for (i, name) in MARKS.iter().enumerate() {
+    for (i, name) in names.iter().enumerate() {
         let v: Vec<f64> = runs.iter().map(|r| r[i]).collect();
         let (lo, hi) = (v.iter().copied().fold(f64::INFINITY, f64::min), max(&v));
         summary.insert(name.to_string(), json!({ "median_ms": median(&v), "min_ms": lo, "max_ms": hi }));
@@ -360,7 +374,7 @@ fn cold_loads(port: u16, chromium: &str, base: &str) -> Result<Value, String> {
         summary["courtesy-interactive"]["max_ms"].as_f64().unwrap_or(f64::NAN),
         m("courtesy-loaded"),
     );
-    Ok(json!({ "loads": runs, "marks": MARKS, "summary": summary }))
+    Ok(json!({ "loads": runs, "marks": names, "summary": summary }))
 }
 
 fn scenario(cli: &Cli, b: &Browser, base: &str, shots: &Path) -> Result<Value, String> {
@@ -369,26 +383,7 @@ fn scenario(cli: &Cli, b: &Browser, base: &str, shots: &Path) -> Result<Value, S
     b.goto(base)?;
     wait_ready(b)?;
     let seen_ms = clock.elapsed().as_secs_f64() * 1e3;
-    let interactive = b.eval(
-        "const m = performance.getEntriesByName('courtesy-interactive')[0]; return m ? m.startTime : null;",
-        json!([]),
-    )?;
-    let interactive_ms = interactive.as_f64().ok_or("the page never marked itself interactive")?;
-    let rendered = b.eval(
-        "const m = performance.getEntriesByName('courtesy-rendered')[0]; return m ? m.startTime : null;",
-        json!([]),
-    )?;
-    let rendered_ms = rendered.as_f64().ok_or("the page never marked itself drawn")?;
-    let wasm = b.eval(
-        "const m = performance.getEntriesByName('courtesy-wasm')[0]; return m ? m.startTime : null;",
-        json!([]),
-    )?;
-    let wasm_ms = wasm.as_f64().ok_or("the page never marked its module loaded")?;
-    let loaded = b.eval(
-        "const m = performance.getEntriesByName('courtesy-loaded')[0]; return m ? m.startTime : null;",
-        json!([]),
-    )?;
-    let loaded_ms = loaded.as_f64().ok_or("the page never marked its first lesson planned")?;
+    let [wasm_ms, rendered_ms, interactive_ms, loaded_ms] = marks(b)?;
     eprintln!("e2e: module loaded after {wasm_ms:.0} ms, drawn after {rendered_ms:.0} ms, interactive (the worker has the world) after {interactive_ms:.0} ms, the first lesson planned after {loaded_ms:.0} ms (seen by the driver after {seen_ms:.0} ms)");
     let lessons = lessons(cli, b)?;
 
