@@ -155,6 +155,7 @@ impl Engine {
 
     /// Answers `request`, calling `out` for each response as it is ready (progress first).
     pub fn handle(&mut self, request: Request, out: &mut dyn FnMut(Response)) {
+        crate::constructors::run_once();
         if let Err(error) = self.try_handle(request, out) {
             out(Response::Failed { error });
         }

@@ -17,6 +17,7 @@ pub mod playground;
 pub mod scene;
 
 pub mod app;
+mod constructors;
 mod view;
 pub mod worker;
 mod worker_port;

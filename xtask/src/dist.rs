@@ -24,6 +24,23 @@ pub fn gzip_size(path: &Path) -> Result<u64, String> {
     Ok(out.stdout.len() as u64)
 }
 
+/// The suffix wasm-ld gives the wrapper it puts around an export to run every static constructor
+/// first, which it does only when no code of the module calls `__wasm_call_ctors` itself.
+const WRAPPED_EXPORT: &[u8] = b".command_export";
+
+/// Refuses a module (as cargo built it, with its function names) whose exports run the static
+/// constructors on every call: `web/src/constructors.rs` runs them once, and without it each call
+/// from JavaScript re-ran tract's hundred (measured in `docs/web.md`).
+fn refuse_wrapped_exports(wasm: &[u8]) -> Result<(), String> {
+    if wasm.windows(WRAPPED_EXPORT.len()).any(|w| w == WRAPPED_EXPORT) {
+        return Err("the web module's exports are wrapped to run its static constructors on every call \
+                    (wasm-ld's `.command_export`): the module's start function must call \
+                    `__wasm_call_ctors` (web/src/constructors.rs)"
+            .into());
+    }
+    Ok(())
+}
+
 /// Builds the page into `dist`: the wasm module (`web` profile), its no-modules JS glue, the
 /// HTML, CSS and worker script. With `COURTESY_WASM_OPT=1` and binaryen 132 installed, the
 /// module is also shrunk by `wasm-opt -Oz` (about two minutes).
@@ -39,6 +56,8 @@ pub fn build(root: &Path, dist: &Path) -> Result<(), String> {
         "web",
     ]))?;
     let wasm = root.join("target/wasm32-unknown-unknown/web/courtesy_web.wasm");
+    let built = fs::read(&wasm).map_err(|e| format!("could not read {}: {e}", wasm.display()))?;
+    refuse_wrapped_exports(&built)?;
     if dist.exists() {
         fs::remove_dir_all(dist).map_err(|e| format!("could not clear {}: {e}", dist.display()))?;
     }

@@ -225,6 +225,7 @@ pub fn read(task: &TaskText) -> Result<(Domain, Problem), Located> {
 
 /// Answers `request`, telling `post` each response as it is ready (progress first).
 pub fn handle(request: PlayRequest, post: Rc<dyn Fn(PlayResponse)>) {
+    crate::constructors::run_once();
     let answer = match request {
         PlayRequest::Plan { task, algorithm, heuristic } => plan(&task, algorithm, heuristic, post.clone()),
         PlayRequest::Validate { task, plan } => check(&task, &plan),
