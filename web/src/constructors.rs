@@ -23,9 +23,11 @@ pub(crate) fn run_once() {
     #[cfg(target_arch = "wasm32")]
     {
         static ONCE: std::sync::Once = std::sync::Once::new();
+        // SAFETY: wasm-ld defines `__wasm_call_ctors` for every module that refers to it; it
+        // takes and returns nothing. The constructors must run once per instance, before
+        // anything reads an `inventory` registry: the start function runs first, and `ONCE`
+        // stops a second run.
         #[allow(unsafe_code)]
-        // SAFETY: wasm-ld defines `__wasm_call_ctors` for every module; it takes and returns
-        // nothing, and `ONCE` calls it once per instance, as the linker does for a command.
         ONCE.call_once(|| unsafe { __wasm_call_ctors() });
     }
 }

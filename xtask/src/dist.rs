@@ -30,20 +30,31 @@ const WRAPPED_EXPORT: &[u8] = b".command_export";
 
 /// Refuses a module (as cargo built it, with its function names) whose exports run the static
 /// constructors on every call: `web/src/constructors.rs` runs them once, and without it each call
-/// from JavaScript re-ran tract's hundred (measured in `docs/web.md`).
-fn refuse_wrapped_exports(wasm: &[u8]) -> Result<(), String> {
-    if wasm.windows(WRAPPED_EXPORT.len()).any(|w| w == WRAPPED_EXPORT) {
-        return Err("the web module's exports are wrapped to run its static constructors on every call \
-                    (wasm-ld's `.command_export`): the module's start function must call \
-                    `__wasm_call_ctors` (web/src/constructors.rs)"
-            .into());
+/// from JavaScript re-ran tract's hundred (measured in `docs/web.md`). A module without the
+/// names to tell is refused too, rather than passed unchecked.
+fn refuse_wrapped_exports(wasm: &[u8], path: &Path) -> Result<(), String> {
+    let has = |name: &[u8]| wasm.windows(name.len()).any(|w| w == name);
+    if !has(b"__wasm_call_ctors") {
+        return Err(format!(
+            "{} has no function names (`__wasm_call_ctors` is not among them), so its exports cannot be \
+             checked for constructor wrappers: keep the name section in the `web` profile",
+            path.display()
+        ));
+    }
+    if has(WRAPPED_EXPORT) {
+        return Err(format!(
+            "{}: the exports are wrapped to run the static constructors on every call (wasm-ld's \
+             `.command_export`): some code of the module must call `__wasm_call_ctors` itself \
+             (web/src/constructors.rs)",
+            path.display()
+        ));
     }
     Ok(())
 }
 
 /// Builds the page into `dist`: the wasm module (`web` profile), its no-modules JS glue, the
 /// HTML, CSS and worker script. With `COURTESY_WASM_OPT=1` and binaryen 132 installed, the
-/// module is also shrunk by `wasm-opt -Oz` (about two minutes).
+/// module is also shrunk by `wasm-opt -Oz` (about five minutes).
 pub fn build(root: &Path, dist: &Path) -> Result<(), String> {
     status(Command::new(env!("CARGO")).current_dir(root).args([
         "build",
@@ -57,7 +68,7 @@ pub fn build(root: &Path, dist: &Path) -> Result<(), String> {
     ]))?;
     let wasm = root.join("target/wasm32-unknown-unknown/web/courtesy_web.wasm");
     let built = fs::read(&wasm).map_err(|e| format!("could not read {}: {e}", wasm.display()))?;
-    refuse_wrapped_exports(&built)?;
+    refuse_wrapped_exports(&built, &wasm)?;
     if dist.exists() {
         fs::remove_dir_all(dist).map_err(|e| format!("could not clear {}: {e}", dist.display()))?;
     }
