@@ -121,6 +121,53 @@ fn the_exported_pddl_is_the_same_task_as_the_direct_grounding() {
     }
 }
 
+/// Surfaces to clear are written as one `forall` per small group of items (a class; in the
+/// restaurant each food's boxes), so that Fast Downward reads them (domains/README.md); grounded,
+/// each must still ask exactly every item off every place named — the sofa's pillows excepted —
+/// and the robot's hand free.
+#[test]
+fn a_surface_to_clear_asks_every_item_off_it_but_those_that_belong_there() {
+    // (world, robot, task and its argument, the places it clears)
+    let cases = [
+        (WorldKind::Home, "kitchen", "clear-counter", vec!["counter"]),
+        (WorldKind::Home, "living", "clear-coffee-table", vec!["coffee-table"]),
+        (WorldKind::Home, "living", "clear-sofa", vec!["sofa"]),
+        (WorldKind::Restaurant, "server", "clear-table table1", vec!["table1"]),
+        (WorldKind::Restaurant, "server", "clear-table table2", vec!["table2"]),
+        (WorldKind::Restaurant, "cleaner", "clear-containers", vec!["sink", "cart"]),
+    ];
+    for seed in 0..20 {
+        for (kind, robot, task, places) in &cases {
+            let world = World::generate(*kind, seed);
+            let g = world.grounded().unwrap();
+            let (id, args) = match task.split_once(' ') {
+                Some((id, arg)) => (id, vec![arg.to_string()]),
+                None => (*task, vec![]),
+            };
+            let task = world.task(robot, id, &args).unwrap();
+            let text = world.goal_text(&task);
+            // Negations only inside the universals, never of one named object's place.
+            let per_object =
+                text.match_indices("(not (at ").any(|(i, m)| !text[i + m.len()..].starts_with('?'));
+            assert!(text.contains("(forall (?") && !per_object, "seed {seed}: {text}");
+            let goal = world.goal(&task).unwrap();
+            assert_eq!(goal.alternatives.len(), 1, "seed {seed} `{task}`");
+            let fact = |text: String| g.fact(&text).unwrap_or_else(|| panic!("no fact {text}"));
+            let off: HashSet<_> = world
+                .objects
+                .iter()
+                .filter(|o| !(id == "clear-sofa" && o.class == "pillow"))
+                .flat_map(|o| places.iter().map(move |p| format!("(at {} {p})", o.name)))
+                .map(fact)
+                .collect();
+            let c = &goal.alternatives[0];
+            assert_eq!(c.neg.iter().copied().collect::<HashSet<_>>(), off, "seed {seed} `{task}`");
+            assert_eq!(c.neg.len(), off.len(), "seed {seed} `{task}`");
+            assert_eq!(c.pos, vec![fact(format!("(hand-free {robot})"))], "seed {seed} `{task}`");
+        }
+    }
+}
+
 #[test]
 fn sequences_are_reproducible_and_the_same_for_every_policy() {
     let world = World::generate(WorldKind::Restaurant, 3);

@@ -22,7 +22,8 @@
 ; help 100 s.
 (define (domain restaurant)
   (:requirements :strips :typing :negative-preconditions :equality :conditional-effects
-                 :existential-preconditions :universal-preconditions :action-costs)
+                 :existential-preconditions :universal-preconditions :disjunctive-preconditions
+                 :action-costs)
   (:types robot location item food - object
           pan dish box - item
           bowl mug - dish)

@@ -234,8 +234,14 @@ pub(crate) fn responsibilities(objects: &[Object]) -> Vec<Responsibilities> {
 pub fn goal(world: &World, task: &Task) -> String {
     let of =
         |class: &'static str| world.objects.iter().filter(move |o| o.class == class).map(|o| o.name.as_str());
-    let all = || world.objects.iter().map(|o| o.name.as_str());
-    let off = |surface: &str| all().map(|o| format!("(not (at {o} {surface}))")).collect::<Vec<_>>();
+    // A surface to clear is one universal per class of item, not one negated atom per object
+    // nor one universal over all: the same grounded goal, but Fast Downward multiplies out the
+    // other places of every object a negation covers (domains/README.md, *Checked with Fast
+    // Downward*), and a class has at most four objects.
+    let classes = || OBJECTS.map(|(c, _)| c).into_iter();
+    let off = |surface: &str, classes: &mut dyn Iterator<Item = &str>| {
+        classes.map(|c| format!("(forall (?i - {c}) (not (at ?i {surface})))")).collect::<Vec<_>>()
+    };
     // Tasks about one object always carry it (`Responsibilities::new` gives one form each).
     let arg = || task.args.first().map(String::as_str).unwrap_or("?");
     let some_on = |classes: [&str; 2], surface: &str| {
@@ -243,14 +249,10 @@ pub fn goal(world: &World, task: &Task) -> String {
     };
     let lits: Vec<String> = match task.id.as_str() {
         // Free destinations: only where things must not be.
-        "clear-counter" => off("counter"),
-        "clear-coffee-table" => off("coffee-table"),
-        "clear-sofa" => world
-            .objects
-            .iter()
-            .filter(|o| o.class != "pillow")
-            .map(|o| format!("(not (at {} sofa))", o.name))
-            .collect(),
+        "clear-counter" => off("counter", &mut classes()),
+        "clear-coffee-table" => off("coffee-table", &mut classes()),
+        // Pillows belong on the sofa.
+        "clear-sofa" => off("sofa", &mut classes().filter(|c| *c != "pillow")),
         // One named object where it belongs.
         "put-away" => vec![format!("(at {} fridge)", arg()), "(not (open fridge))".into()],
         "shelve" => vec![format!("(at {} shelf)", arg())],

@@ -270,12 +270,26 @@ pub fn goal(world: &World, task: &Task) -> String {
                 .collect();
             format!("(and {})", parts.join(" "))
         }
-        "clear-table" => format!("(forall (?i - item) (not (at ?i {})))", arg(0)),
+        "clear-table" => no_item_at(&[arg(0)]),
         "clean-item" => format!("(forall (?x - {}) (not (dirty ?x)))", arg(0)),
-        "clear-containers" => "(forall (?i - item) (and (not (at ?i sink)) (not (at ?i cart))))".to_string(),
+        "clear-containers" => no_item_at(&["sink", "cart"]),
         other => unreachable!("restaurant task `{other}` has no goal"),
     };
     format!("(and {body} (hand-free {}))", task.robot)
+}
+
+/// No item at any of `places`, as one universal per small group of items: the pans, the bowls,
+/// the mugs, and each food's boxes. Grounded, the same goal as one universal over all items;
+/// but Fast Downward, given a negated axiom, multiplies out the other places of every item it
+/// covers, and over all thirty items its search never started (domains/README.md, *Checked with
+/// Fast Downward*).
+fn no_item_at(places: &[&str]) -> String {
+    let off =
+        |item: &str| places.iter().map(|p| format!("(not (at {item} {p}))")).collect::<Vec<_>>().join(" ");
+    let by_class = ["pan", "bowl", "mug"].map(|c| format!("(forall (?i - {c}) (and {}))", off("?i")));
+    let by_food =
+        FOODS.map(|(f, _)| format!("(forall (?b - box) (imply (box-of ?b {f}) (and {})))", off("?b")));
+    format!("(and {} {})", by_class.join(" "), by_food.join(" "))
 }
 
 /// What the restaurant does after each task, with no robot acting: the diners eat what was
