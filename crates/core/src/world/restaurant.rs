@@ -281,8 +281,8 @@ pub fn goal(world: &World, task: &Task) -> String {
 /// No item at any of `places`, as one universal per small group of items: the pans, the bowls,
 /// the mugs, and each food's boxes. Grounded, the same goal as one universal over all items;
 /// but Fast Downward, given a negated axiom, multiplies out the other places of every item it
-/// covers, and over all thirty items its search never started (domains/README.md, *Checked with
-/// Fast Downward*).
+/// covers, and over all of some twenty items lama-first found no plan in 20 s
+/// (domains/README.md, *Checked with Fast Downward*).
 fn no_item_at(places: &[&str]) -> String {
     let off =
         |item: &str| places.iter().map(|p| format!("(not (at {item} {p}))")).collect::<Vec<_>>().join(" ");
