@@ -54,6 +54,7 @@ def run(cmd, limit, cwd):
     start = time.monotonic()
     p = subprocess.Popen(cmd, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                          text=True, start_new_session=True)
+    RUNNING.add(p.pid)
     try:
         out, _ = p.communicate(timeout=limit)
         return p.returncode, out, time.monotonic() - start
@@ -61,14 +62,32 @@ def run(cmd, limit, cwd):
         os.killpg(p.pid, signal.SIGKILL)
         p.communicate()
         return None, "", time.monotonic() - start
+    finally:
+        RUNNING.discard(p.pid)
+
+
+# The process groups running now, ended on an interrupt (they are in sessions of their own,
+# so Ctrl-C does not reach them).
+RUNNING = set()
+
+
+def stop_running():
+    for pid in list(RUNNING):
+        try:
+            os.killpg(pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
 
 
 def check(args, kind, seed, robot, task, arg):
     d = tempfile.mkdtemp(prefix=f"fd-{kind}-{seed}-{task}-", dir=args.work)
     export = [args.courtesy, "world", "--kind", kind, "--seed", str(seed), "--task", task,
               "--robot", robot, "--export", d] + (["--arg", arg] if arg else [])
-    subprocess.run(export, check=True, capture_output=True)
     r = {"world": kind, "seed": seed, "robot": robot, "task": task, "arg": arg}
+    e = subprocess.run(export, capture_output=True, text=True)
+    if e.returncode != 0:
+        r["why"] = f"courtesy world --export failed: {e.stderr.strip()}"
+        return r
     fd = [sys.executable, args.fast_downward]
     code, _, secs = run(fd + ["--translate", "domain.pddl", "problem.pddl"], args.translate_limit, d)
     r["translate_s"] = round(secs, 2)
@@ -81,7 +100,8 @@ def check(args, kind, seed, robot, task, arg):
     cost = re.search(r"Plan cost: (\d+)", log)
     r["solved"] = code == 0 and cost is not None and os.path.exists(os.path.join(d, "sas_plan"))
     if not r["solved"]:
-        r["why"] = "search timed out" if code is None else f"search exit {code}"
+        r["why"] = ("search timed out" if code is None else
+                    f"search exit {code}" if code != 0 else "no plan in Fast Downward's output")
         return r
     r["cost"] = int(cost.group(1))
     v = subprocess.run([args.courtesy, "validate", "--domain", "domain.pddl", "--problem",
@@ -91,6 +111,26 @@ def check(args, kind, seed, robot, task, arg):
     if not r["valid"]:
         r["why"] = f"plan invalid or its cost differs: {v.stdout.strip()}"
     return r
+
+
+def check_all(args):
+    jobs = [(kind, seed, *t) for kind in args.worlds.split(",")
+            for seed in range(args.first_seed, args.first_seed + args.seeds)
+            for t in tasks_of(args.courtesy, kind, seed)]
+    print(f"{len(jobs)} problems" + (f"; kept in {args.work}" if args.keep else ""), file=sys.stderr)
+    results = []
+    pool = concurrent.futures.ThreadPoolExecutor(args.jobs)
+    try:
+        for i, r in enumerate(pool.map(lambda j: check(args, *j), jobs), 1):
+            results.append(r)
+            if "why" in r:
+                print(f"{r['world']} seed {r['seed']} {r['task']} {r['arg'] or ''} by {r['robot']}: "
+                      f"{r['why']}", flush=True)
+            if i % 50 == 0:
+                print(f"  {i}/{len(jobs)} checked", file=sys.stderr, flush=True)
+    finally:
+        pool.shutdown(wait=False, cancel_futures=True)
+    return results
 
 
 def main():
@@ -109,22 +149,18 @@ def main():
     args.courtesy = os.path.abspath(args.courtesy)
     args.fast_downward = os.path.abspath(args.fast_downward)
     args.work = tempfile.mkdtemp(prefix="fd-check-")
-    jobs = [(kind, seed, *t) for kind in args.worlds.split(",")
-            for seed in range(args.first_seed, args.first_seed + args.seeds)
-            for t in tasks_of(args.courtesy, kind, seed)]
-    print(f"{len(jobs)} problems" + (f"; kept in {args.work}" if args.keep else ""), file=sys.stderr)
-    results = []
-    with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
-        for i, r in enumerate(pool.map(lambda j: check(args, *j), jobs), 1):
-            results.append(r)
-            if "why" in r:
-                print(f"{r['world']} seed {r['seed']} {r['task']} {r['arg'] or ''} by {r['robot']}: "
-                      f"{r['why']}", flush=True)
-            if i % 50 == 0:
-                print(f"  {i}/{len(jobs)} checked", file=sys.stderr, flush=True)
+    try:
+        results = check_all(args)
+    except KeyboardInterrupt:
+        stop_running()
+        print("interrupted", file=sys.stderr)
+        return 130
+    finally:
+        if not args.keep:
+            shutil.rmtree(args.work, ignore_errors=True)
     for kind in args.worlds.split(","):
         rs = [r for r in results if r["world"] == kind]
-        tr = sorted(r["translate_s"] for r in rs if r["translated"])
+        tr = sorted(r["translate_s"] for r in rs if r.get("translated"))
         line = f"{kind}: {len(rs)} problems, translated {len(tr)} (median {tr[len(tr) // 2]:.2f} s, " \
                f"max {tr[-1]:.2f} s)" if tr else f"{kind}: {len(rs)} problems, translated 0"
         solved = [r for r in rs if r.get("solved")]
@@ -134,8 +170,6 @@ def main():
     if args.json:
         with open(args.json, "w") as f:
             json.dump(results, f, indent=1)
-    if not args.keep:
-        shutil.rmtree(args.work)
     return 0 if all("why" not in r for r in results) else 1
 
 

@@ -19,6 +19,7 @@ import argparse
 import csv
 import os
 import re
+import signal
 import statistics
 import subprocess
 import sys
@@ -27,21 +28,32 @@ import time
 
 
 def solve(fd, domain, problem, limit):
-    """(cost, expansions, search seconds, wall seconds) of one call, or None."""
+    """(cost, expansions, search seconds, wall seconds) of one call, or why there are none."""
     with tempfile.TemporaryDirectory() as d:
         start = time.monotonic()
+        # The driver starts the search as a child of its own: a timeout ends the whole process
+        # group, lest the search run on beside the next calls and slow them.
+        p = subprocess.Popen([sys.executable, fd, domain, problem, "--search", "astar(ff())"],
+                             cwd=d, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                             start_new_session=True)
         try:
-            p = subprocess.run([sys.executable, fd, domain, problem, "--search", "astar(ff())"],
-                               cwd=d, capture_output=True, text=True, timeout=limit)
+            out, _ = p.communicate(timeout=limit)
         except subprocess.TimeoutExpired:
-            return None
+            os.killpg(p.pid, signal.SIGKILL)
+            p.communicate()
+            return f"no plan within {limit:g} s"
+        except KeyboardInterrupt:
+            os.killpg(p.pid, signal.SIGKILL)
+            raise
         wall = time.monotonic() - start
-    out = p.stdout
+    number = r"([0-9.]+(?:e[-+]?[0-9]+)?)"  # Fast Downward may print 7.2406e-05s
     cost = re.findall(r"Plan cost: (\d+)", out)
     expanded = re.findall(r"Expanded (\d+) state\(s\)\.", out)
-    search = re.findall(r"Search time: ([0-9.]+)s", out)
-    if p.returncode != 0 or not (cost and expanded and search):
-        return None
+    search = re.findall(rf"Search time: {number}s", out)
+    if p.returncode != 0:
+        return f"exit {p.returncode}: " + " / ".join(out.strip().splitlines()[-3:])
+    if not (cost and expanded and search):
+        return "no plan cost, expansions or search time in its output"
     return int(cost[-1]), int(expanded[-1]), float(search[-1]), wall
 
 
@@ -54,6 +66,8 @@ def main():
     ap.add_argument("--time-limit", type=float, default=300)
     args = ap.parse_args()
     suite, fd = os.path.abspath(args.suite), os.path.abspath(args.fast_downward)
+    if os.path.realpath(args.out) == os.path.realpath(suite):
+        sys.exit("--out must be another folder than --suite: its results.csv would be overwritten")
     os.makedirs(args.out, exist_ok=True)
     with open(os.path.join(suite, "instances.csv")) as f:
         instances = list(csv.DictReader(f))
@@ -75,9 +89,10 @@ def main():
                       os.path.join(folder, inst["problem_file"]), args.time_limit)
                 for _ in range(args.repeat)]
         row = dict(by_key.get(key, {"domain": key[0], "problem": key[1]}))
-        if any(r is None for r in runs):
+        why = next((r for r in runs if isinstance(r, str)), None)
+        if why:
             failed += 1
-            print(f"{key[0]} {key[1]}: Fast Downward did not solve it", file=sys.stderr)
+            print(f"{key[0]} {key[1]}: Fast Downward: {why}", file=sys.stderr)
             for col in ("cost", "expansions", "search_s", "wall_s"):
                 row[f"fd_astar_ff_{col}"] = ""
         else:

@@ -127,23 +127,22 @@ fn the_exported_pddl_is_the_same_task_as_the_direct_grounding() {
 /// and the robot's hand free.
 #[test]
 fn a_surface_to_clear_asks_every_item_off_it_but_those_that_belong_there() {
-    // (world, robot, task and its argument, the places it clears)
-    let cases = [
-        (WorldKind::Home, "kitchen", "clear-counter", vec!["counter"]),
-        (WorldKind::Home, "living", "clear-coffee-table", vec!["coffee-table"]),
-        (WorldKind::Home, "living", "clear-sofa", vec!["sofa"]),
-        (WorldKind::Restaurant, "server", "clear-table table1", vec!["table1"]),
-        (WorldKind::Restaurant, "server", "clear-table table2", vec!["table2"]),
-        (WorldKind::Restaurant, "cleaner", "clear-containers", vec!["sink", "cart"]),
-    ];
     for seed in 0..20 {
-        for (kind, robot, task, places) in &cases {
-            let world = World::generate(*kind, seed);
+        let (home, restaurant) =
+            (World::generate(WorldKind::Home, seed), World::generate(WorldKind::Restaurant, seed));
+        // (world, robot, task, its argument, the places it clears)
+        let mut cases = vec![
+            (&home, "kitchen", "clear-counter", None, vec!["counter".to_string()]),
+            (&home, "living", "clear-coffee-table", None, vec!["coffee-table".into()]),
+            (&home, "living", "clear-sofa", None, vec!["sofa".into()]),
+            (&restaurant, "cleaner", "clear-containers", None, vec!["sink".into(), "cart".into()]),
+        ];
+        for t in restaurant.layout.fixtures.iter().filter(|f| f.class == "dining-table") {
+            cases.push((&restaurant, "server", "clear-table", Some(t.name.clone()), vec![t.name.clone()]));
+        }
+        for (world, robot, id, arg, places) in cases {
             let g = world.grounded().unwrap();
-            let (id, args) = match task.split_once(' ') {
-                Some((id, arg)) => (id, vec![arg.to_string()]),
-                None => (*task, vec![]),
-            };
+            let args: Vec<String> = arg.into_iter().collect();
             let task = world.task(robot, id, &args).unwrap();
             let text = world.goal_text(&task);
             // Negations only inside the universals, never of one named object's place.

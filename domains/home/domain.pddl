@@ -7,8 +7,8 @@
 ; One robot acts at a time, (acting ?r). Costs are tenths of a second: move = travel time
 ; between the two fixtures, every other action 1 s.
 (define (domain home)
-  (:requirements :strips :typing :negative-preconditions :equality :existential-preconditions
-                 :universal-preconditions :action-costs)
+  (:requirements :strips :typing :negative-preconditions :equality :disjunctive-preconditions
+                 :existential-preconditions :universal-preconditions :action-costs)
   (:types robot location item - object
           food dishware trash pillow stationery gadget - item)
   (:predicates

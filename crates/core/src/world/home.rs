@@ -237,7 +237,7 @@ pub fn goal(world: &World, task: &Task) -> String {
     // A surface to clear is one universal per class of item, not one negated atom per object
     // nor one universal over all: the same grounded goal, but Fast Downward multiplies out the
     // other places of every object a negation covers (domains/README.md, *Checked with Fast
-    // Downward*), and a class has at most four objects.
+    // Downward*), and a class of a generated home has at most four objects.
     let classes = || OBJECTS.map(|(c, _)| c).into_iter();
     let off = |surface: &str, classes: &mut dyn Iterator<Item = &str>| {
         classes.map(|c| format!("(forall (?i - {c}) (not (at ?i {surface})))")).collect::<Vec<_>>()
