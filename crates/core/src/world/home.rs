@@ -12,7 +12,7 @@
 use crate::world::fact::Fact;
 use crate::world::gen::{metres, pick, rng, take, wall_slots};
 use crate::world::layout::{Door, Fixture, Layout, Point, Room};
-use crate::world::task::{Responsibilities, Task};
+use crate::world::task::{no_item_at, Responsibilities, Task};
 use crate::world::{Object, Robot, World, WorldKind};
 use rand::seq::SliceRandom;
 use rand::Rng;
@@ -234,13 +234,11 @@ pub(crate) fn responsibilities(objects: &[Object]) -> Vec<Responsibilities> {
 pub fn goal(world: &World, task: &Task) -> String {
     let of =
         |class: &'static str| world.objects.iter().filter(move |o| o.class == class).map(|o| o.name.as_str());
-    // A surface to clear is one universal per class of item, not one negated atom per object
-    // nor one universal over all: the same grounded goal, but Fast Downward multiplies out the
-    // other places of every object a negation covers (domains/README.md, *Checked with Fast
-    // Downward*), and a class of a generated home has at most four objects.
-    let classes = || OBJECTS.map(|(c, _)| c).into_iter();
-    let off = |surface: &str, classes: &mut dyn Iterator<Item = &str>| {
-        classes.map(|c| format!("(forall (?i - {c}) (not (at ?i {surface})))")).collect::<Vec<_>>()
+    // A surface to clear, one universal per class of item (a generated home has at most four
+    // of each): see `no_item_at`.
+    let off = |surface: &str, except: Option<&str>| {
+        let classes = OBJECTS.iter().map(|(c, _)| *c).filter(|&c| Some(c) != except);
+        no_item_at(classes.map(|c| (c, None)), &[surface])
     };
     // Tasks about one object always carry it (`Responsibilities::new` gives one form each).
     let arg = || task.args.first().map(String::as_str).unwrap_or("?");
@@ -249,10 +247,10 @@ pub fn goal(world: &World, task: &Task) -> String {
     };
     let lits: Vec<String> = match task.id.as_str() {
         // Free destinations: only where things must not be.
-        "clear-counter" => off("counter", &mut classes()),
-        "clear-coffee-table" => off("coffee-table", &mut classes()),
+        "clear-counter" => off("counter", None),
+        "clear-coffee-table" => off("coffee-table", None),
         // Pillows belong on the sofa.
-        "clear-sofa" => off("sofa", &mut classes().filter(|c| *c != "pillow")),
+        "clear-sofa" => off("sofa", Some("pillow")),
         // One named object where it belongs.
         "put-away" => vec![format!("(at {} fridge)", arg()), "(not (open fridge))".into()],
         "shelve" => vec![format!("(at {} shelf)", arg())],

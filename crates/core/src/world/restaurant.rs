@@ -4,7 +4,7 @@
 use crate::world::fact::Fact;
 use crate::world::gen::{interior_points, metres, pick, rng, take, wall_slots};
 use crate::world::layout::{Door, Fixture, Layout, Point, Room};
-use crate::world::task::{Responsibilities, Task};
+use crate::world::task::{no_item_at, Responsibilities, Task};
 use crate::world::{Object, Robot, World, WorldKind};
 use courtesy_planner::{FactId, Grounded, State};
 use rand::Rng;
@@ -270,26 +270,20 @@ pub fn goal(world: &World, task: &Task) -> String {
                 .collect();
             format!("(and {})", parts.join(" "))
         }
-        "clear-table" => no_item_at(&[arg(0)]),
+        "clear-table" => nothing_at(&[arg(0)]),
         "clean-item" => format!("(forall (?x - {}) (not (dirty ?x)))", arg(0)),
-        "clear-containers" => no_item_at(&["sink", "cart"]),
+        "clear-containers" => nothing_at(&["sink", "cart"]),
         other => unreachable!("restaurant task `{other}` has no goal"),
     };
     format!("(and {body} (hand-free {}))", task.robot)
 }
 
-/// No item at any of `places`, as one universal per small group of items: the pans, the bowls,
-/// the mugs, and each food's boxes. Grounded, the same goal as one universal over all items;
-/// but Fast Downward, given a negated axiom, multiplies out the other places of every item it
-/// covers, and over all of some twenty items lama-first found no plan in 20 s
-/// (domains/README.md, *Checked with Fast Downward*).
-fn no_item_at(places: &[&str]) -> String {
-    let off =
-        |item: &str| places.iter().map(|p| format!("(not (at {item} {p}))")).collect::<Vec<_>>().join(" ");
-    let by_class = ["pan", "bowl", "mug"].map(|c| format!("(forall (?i - {c}) (and {}))", off("?i")));
-    let by_food =
-        FOODS.map(|(f, _)| format!("(forall (?b - box) (imply (box-of ?b {f}) (and {})))", off("?b")));
-    format!("(and {} {})", by_class.join(" "), by_food.join(" "))
+/// No item at any of `places`: one universal each for the pans, the bowls, the mugs and each
+/// food's boxes (see [`no_item_at`]).
+fn nothing_at(places: &[&str]) -> String {
+    let classes = ["pan", "bowl", "mug"].map(|c| (c, None));
+    let boxes = FOODS.map(|(f, _)| ("box", Some(format!("(box-of ?i {f})"))));
+    format!("(and {})", no_item_at(classes.into_iter().chain(boxes), places).join(" "))
 }
 
 /// What the restaurant does after each task, with no robot acting: the diners eat what was

@@ -88,6 +88,28 @@ impl Responsibilities {
     }
 }
 
+/// A goal's "no item at any of `places`", as one universal per group of items: a group
+/// `(class, condition)` covers the items of `class` for which `condition` (a formula of `?i`)
+/// holds, all of them without one. Grounded, the same goal as one negated atom per item or one
+/// universal over every item; but Fast Downward multiplies out the other places of every item a
+/// negation covers, in its translator (negated atoms: the home's `clear-*` never translated) or
+/// its search (one universal: lama-first solved none of the restaurant's `clear-table`), so each
+/// group is kept to a few items (domains/README.md, *Checked with Fast Downward*).
+pub(crate) fn no_item_at<'a>(
+    groups: impl IntoIterator<Item = (&'a str, Option<String>)>,
+    places: &[&str],
+) -> Vec<String> {
+    let off: Vec<String> = places.iter().map(|p| format!("(not (at ?i {p}))")).collect();
+    let off = if off.len() == 1 { off[0].clone() } else { format!("(and {})", off.join(" ")) };
+    groups
+        .into_iter()
+        .map(|(class, condition)| match condition {
+            Some(c) => format!("(forall (?i - {class}) (imply {c} {off}))"),
+            None => format!("(forall (?i - {class}) {off})"),
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
