@@ -20,11 +20,11 @@ import json
 import os
 import re
 import shutil
-import signal
 import subprocess
 import sys
 import tempfile
-import time
+
+from fast_downward import run, stop_running
 
 # The search Fast Downward's users reach for first.
 SEARCH = ["--alias", "lama-first"]
@@ -46,37 +46,6 @@ def tasks_of(courtesy, kind, seed):
     if not found:
         sys.exit(f"`courtesy world --kind {kind} --seed {seed}` listed no tasks")
     return found
-
-
-def run(cmd, limit, cwd):
-    """(exit code or None on timeout, output, seconds). The driver starts the search as a
-    child of its own, so a timeout ends the whole process group, lest it search on."""
-    start = time.monotonic()
-    p = subprocess.Popen(cmd, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                         text=True, start_new_session=True)
-    RUNNING.add(p.pid)
-    try:
-        out, _ = p.communicate(timeout=limit)
-        return p.returncode, out, time.monotonic() - start
-    except subprocess.TimeoutExpired:
-        os.killpg(p.pid, signal.SIGKILL)
-        p.communicate()
-        return None, "", time.monotonic() - start
-    finally:
-        RUNNING.discard(p.pid)
-
-
-# The process groups running now, ended on an interrupt (they are in sessions of their own,
-# so Ctrl-C does not reach them).
-RUNNING = set()
-
-
-def stop_running():
-    for pid in list(RUNNING):
-        try:
-            os.killpg(pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
 
 
 def check(args, kind, seed, robot, task, arg):

@@ -19,39 +19,26 @@ import argparse
 import csv
 import os
 import re
-import signal
 import statistics
-import subprocess
 import sys
 import tempfile
-import time
+
+from fast_downward import run
 
 
 def solve(fd, domain, problem, limit):
     """(cost, expansions, search seconds, wall seconds) of one call, or why there are none."""
     with tempfile.TemporaryDirectory() as d:
-        start = time.monotonic()
-        # The driver starts the search as a child of its own: a timeout ends the whole process
-        # group, lest the search run on beside the next calls and slow them.
-        p = subprocess.Popen([sys.executable, fd, domain, problem, "--search", "astar(ff())"],
-                             cwd=d, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                             start_new_session=True)
-        try:
-            out, _ = p.communicate(timeout=limit)
-        except subprocess.TimeoutExpired:
-            os.killpg(p.pid, signal.SIGKILL)
-            p.communicate()
-            return f"no plan within {limit:g} s"
-        except KeyboardInterrupt:
-            os.killpg(p.pid, signal.SIGKILL)
-            raise
-        wall = time.monotonic() - start
+        code, out, wall = run([sys.executable, fd, domain, problem, "--search", "astar(ff())"],
+                              limit, d)
+    if code is None:
+        return f"no plan within {limit:g} s"
     number = r"([0-9.]+(?:e[-+]?[0-9]+)?)"  # Fast Downward may print 7.2406e-05s
     cost = re.findall(r"Plan cost: (\d+)", out)
     expanded = re.findall(r"Expanded (\d+) state\(s\)\.", out)
     search = re.findall(rf"Search time: {number}s", out)
-    if p.returncode != 0:
-        return f"exit {p.returncode}: " + " / ".join(out.strip().splitlines()[-3:])
+    if code != 0:
+        return f"exit {code}: " + " / ".join(out.strip().splitlines()[-3:])
     if not (cost and expanded and search):
         return "no plan cost, expansions or search time in its output"
     return int(cost[-1]), int(expanded[-1]), float(search[-1]), wall
