@@ -212,9 +212,10 @@ pub(crate) fn cli_output(cli: &Cli, args: &[&str]) -> Result<std::process::Outpu
     .map_err(|e| format!("could not run the CLI: {e}"))
 }
 
-/// The CLI's `simulate --scenario … --json` answer.
+/// The CLI's `simulate --scenario … --json` answer, its searches one after another as the
+/// page's are, so that its planning times compare with the page's.
 fn cli_json(cli: &Cli, scenario: &str) -> Result<Value, String> {
-    let out = cli_output(cli, &["simulate", "--scenario", scenario, "--json"])?;
+    let out = cli_output(cli, &["simulate", "--scenario", scenario, "--json", "--step-threads", "1"])?;
     check(
         out.status.success(),
         format!("the CLI failed on `{scenario}`: {}", String::from_utf8_lossy(&out.stderr)),

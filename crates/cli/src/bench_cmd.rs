@@ -94,9 +94,14 @@ pub struct BenchArgs {
     /// Also write the summary CSV here (always written to `<out>/<world>.csv`).
     #[arg(long)]
     pub csv: Option<PathBuf>,
-    /// Worker threads (default: one per core).
+    /// Worker threads (default: one per core), each running whole sequences.
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Threads that plan one step's proxies and the oracle's task plans at once, besides
+    /// `--threads` (default 1: the sequences already keep every core busy). The results are
+    /// the same for any count; a step's wall time is what changes (with `--threads 1`).
+    #[arg(long, default_value_t = 1, value_parser = crate::step_threads::parse)]
+    pub step_threads: usize,
     /// Run only shard K of N of the sequences (K from 1): those whose seed minus `--seed` is
     /// K-1 modulo N, into `<out>/<world>-<row>.shard-K-of-N.jsonl` (resumed like an unsharded
     /// run). Join the shards with `--merge`.
@@ -282,6 +287,7 @@ fn options(args: &BenchArgs) -> ExperimentOptions {
             placements_per_object: args.placements_per_object,
             screen: args.screen,
             imagine: imagine(args),
+            workers: crate::step_threads::step_workers(args.step_threads),
             ..SamplingOptions::default()
         },
         proactive: ProactiveOptions { iterations: args.anneal_iterations, ..ProactiveOptions::default() },

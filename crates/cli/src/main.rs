@@ -19,6 +19,7 @@ mod properties;
 mod results_file;
 mod shard;
 mod simulate_cmd;
+mod step_threads;
 mod validate_cmd;
 mod world_cmd;
 

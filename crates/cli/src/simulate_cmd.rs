@@ -52,6 +52,17 @@ pub struct SimulateArgs {
     /// total_time (seconds), summed over the sequences, and error (`success`).
     #[arg(long, conflicts_with = "scenario")]
     pub properties: Option<std::path::PathBuf>,
+    /// Threads that plan one step's proxies and the oracle's task plans at once (default: one
+    /// per core). The plans and costs are the same for any count.
+    #[arg(long, value_parser = crate::step_threads::parse)]
+    pub step_threads: Option<usize>,
+}
+
+/// The sampling of `simulate`'s anticipatory policies: the default, on `--step-threads`.
+fn sampling(args: &SimulateArgs) -> SamplingOptions {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let workers = crate::step_threads::step_workers(args.step_threads.unwrap_or(cores));
+    SamplingOptions { workers, ..SamplingOptions::default() }
 }
 
 /// Lab's attributes of the sequences `results`, run in `total_time` seconds.
@@ -153,7 +164,7 @@ fn replay(args: &SimulateArgs, text: &str) -> Result<(String, i32), Failure> {
     if let Some(e) = args.estimator {
         scenario.estimator = e;
     }
-    let (_, steps) = Session::replay(&scenario, &PolicyKind::ALL, SamplingOptions::default())
+    let (_, steps) = Session::replay(&scenario, &PolicyKind::ALL, sampling(args))
         .map_err(|e| Failure::input(e.to_string()))?;
     // Summed from 0.0: Rust's float sum of nothing is -0.0, which would print as `-0.0`.
     let totals: Vec<f64> =
@@ -214,9 +225,7 @@ fn replay(args: &SimulateArgs, text: &str) -> Result<(String, i32), Failure> {
 /// (the oracle unless given) of its own world.
 fn policy_for(args: &SimulateArgs, world: &World) -> Result<Box<dyn Policy>, Failure> {
     let estimator = args.estimator.unwrap_or(EstimatorKind::Oracle);
-    args.policy
-        .build(|| estimator.build(world), &SamplingOptions::default())
-        .map_err(|e| Failure::input(e.to_string()))
+    args.policy.build(|| estimator.build(world), &sampling(args)).map_err(|e| Failure::input(e.to_string()))
 }
 
 fn summary(args: &SimulateArgs, kind: WorldKind, robots: &[String]) -> Result<(String, i32), Failure> {

@@ -1,6 +1,8 @@
-//! Sharded runs (`--shard K/N`, `--merge`) and Downward Lab's properties (`--properties`), end
-//! to end through the binary: the shards of a run merge into the report the whole run writes,
-//! and every way a merge can go wrong is refused by file and field.
+//! Sharded runs (`--shard K/N`, `--merge`), steps on several threads (`--step-threads`) and
+//! Downward Lab's properties (`--properties`), end to end through the binary: the shards of a
+//! run merge into the report the whole run writes, a step's searches run at once give the
+//! results they give one after another, and every way a merge can go wrong is refused by file
+//! and field.
 
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -126,6 +128,36 @@ fn three_shards_merge_into_the_report_of_the_whole_run() {
     );
     assert_eq!(p["sequences"], 1);
     assert!(p["courteous_total_cost"].is_number() && p["total_time"].is_number(), "{p}");
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn a_step_on_several_threads_plans_what_it_plans_on_one() {
+    let dir = temp_dir("step-threads");
+    let path = |p: &str| dir.join(p).display().to_string();
+    let results = dir.join("one/restaurant-cook+server.jsonl");
+    let (code, _, stderr) = bench(&["--out", &path("one")]);
+    assert_eq!(code, 0, "{stderr}");
+    let (code, _, stderr) = bench(&["--step-threads", "3", "--out", &path("three")]);
+    assert_eq!(code, 0, "{stderr}");
+    assert_eq!(records(&results), records(&dir.join("three/restaurant-cook+server.jsonl")));
+    // The oracle plans its tasks on the step's threads too.
+    let oracle = |threads: &str, out: &str| {
+        let args = ["bench", "--robots", "cook,cleaner", "--sequences", "1", "--tasks-per-robot", "2"];
+        run(&[&args[..], &["--threads", "1", "--step-threads", threads, "--out", out]].concat())
+    };
+    for (threads, out) in [("1", path("oracle-one")), ("2", path("oracle-two"))] {
+        let (code, _, stderr) = oracle(threads, &out);
+        assert_eq!(code, 0, "{stderr}");
+    }
+    let file = "restaurant-cook+cleaner.jsonl";
+    let (one, two) =
+        (records(&dir.join("oracle-one").join(file)), records(&dir.join("oracle-two").join(file)));
+    assert_eq!(one, two);
+    assert!(one.len() == 2 && one[1]["runs"]["courteous"].is_object(), "{one:?}");
+    let (code, _, stderr) = bench(&["--step-threads", "0", "--out", &path("none")]);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("--step-threads") && stderr.contains("at least 1"), "{stderr}");
     std::fs::remove_dir_all(dir).ok();
 }
 

@@ -26,7 +26,8 @@
 //! beats the base plan's are planned.
 
 use crate::error::CoreError;
-use crate::planning::{help_calls, plan_with_effort, proxy_search_portfolio};
+use crate::planning::{help_calls, plan_with_effort, proxy_search_portfolio, Failure, SearchEffort};
+use crate::workers::StepWorkers;
 use crate::world::edit::Edit;
 use crate::world::{restaurant, World, WorldKind};
 use courtesy_planner::{Conjunction, FactId, Goal, Grounded, Plan, SearchOptions, State};
@@ -61,6 +62,11 @@ pub struct SamplingOptions {
     /// cannot screen (the oracle alone) samples as without it; `courtesy bench` gives the oracle
     /// the learned models' screen ([`crate::anticipatory_cost::ScreenedBy`]).
     pub imagine: Option<ImaginedScreen>,
+    /// The threads that plan a step's proxies at once (one after another by default, and
+    /// always in the browser). The candidates are gathered in the proxies' order, so they are
+    /// the same for any number; it is not part of a run's settings.
+    #[serde(skip)]
+    pub workers: StepWorkers,
 }
 
 impl Default for SamplingOptions {
@@ -71,6 +77,7 @@ impl Default for SamplingOptions {
             time_budget: None,
             screen: false,
             imagine: None,
+            workers: StepWorkers::default(),
         }
     }
 }
@@ -152,8 +159,13 @@ impl SamplingReport {
         goal: &Goal,
         portfolio: &[SearchOptions],
     ) -> Option<Plan> {
+        self.count(plan_with_effort(grounded, from, goal, portfolio))
+    }
+
+    /// Counts a search made elsewhere ([`searched_at_once`]) as planned, solved or not, and its
+    /// effort; its plan, if it found one.
+    fn count(&mut self, (found, effort): (Result<Plan, Failure>, SearchEffort)) -> Option<Plan> {
         self.planned += 1;
-        let (found, effort) = plan_with_effort(grounded, from, goal, portfolio);
         self.evaluated += effort.evaluated;
         match found {
             Ok(plan) => {
@@ -195,15 +207,18 @@ pub fn focused_sampling(
     let mut seen: HashSet<State> = HashSet::from([base_end.clone()]);
     let mut out = vec![first];
     let mut report = SamplingReport::default();
-    let clock = Instant::now();
-    let portfolio = proxy_search_portfolio();
-    for proxy in proposals(world, grounded, start, base, &base_end, options) {
-        if options.time_budget.is_some_and(|b| clock.elapsed() > b) {
-            break;
-        }
+    let proposed: Vec<(Proxy, Option<Goal>)> = proposals(world, grounded, start, base, &base_end, options)
+        .map(|proxy| {
+            let proxy_goal = proxy_goal(goal, &proxy, &base_end);
+            (proxy, proxy_goal)
+        })
+        .collect();
+    let searched = searched_at_once(options, grounded, start, &proposed, |(_, g)| g.as_ref());
+    for ((proxy, _), search) in proposed.into_iter().zip(searched) {
+        let Some(search) = search else { break };
         report.proposed += 1;
-        let Some(proxy_goal) = proxy_goal(goal, &proxy, &base_end) else { continue };
-        let Some(plan) = report.search(grounded, start, &proxy_goal, &portfolio) else { continue };
+        let Some(search) = search else { continue };
+        let Some(plan) = report.count(search) else { continue };
         let end = plan.end_state(task, start);
         let Some(help) = within_bounds(grounded, goal, base_help, &plan, &end) else { continue };
         if !seen.insert(end.clone()) {
@@ -213,6 +228,31 @@ pub fn focused_sampling(
         out.push(Candidate { augmentation: proxy.names, plan, end, help_calls: help });
     }
     (out, report)
+}
+
+/// What [`searched_at_once`] did with one item: `None` when the sampling's time budget was
+/// spent before it was reached (it and every later item are skipped), `Some(None)` when the
+/// item has no goal to plan, else the search's answer and effort.
+type Searched = Option<Option<(Result<Plan, Failure>, SearchEffort)>>;
+
+/// Plans the goal `goal_of` each of `items` gives from `start` with [`proxy_search_portfolio`],
+/// on the sampling's workers, the answers in the items' order. Each search is on its own (the
+/// same grounded task and start, a portfolio of its own), so they may run at once; the time
+/// budget, if any, is checked as each starts, as it was when they ran one after another.
+fn searched_at_once<T: Sync>(
+    options: &SamplingOptions,
+    grounded: &Grounded,
+    start: &State,
+    items: &[T],
+    goal_of: impl Fn(&T) -> Option<&Goal> + Sync,
+) -> Vec<Searched> {
+    let clock = Instant::now();
+    options.workers.map(items, |item| {
+        if options.time_budget.is_some_and(|b| clock.elapsed() > b) {
+            return None;
+        }
+        Some(goal_of(item).map(|goal| plan_with_effort(grounded, start, goal, &proxy_search_portfolio())))
+    })
 }
 
 /// The summed anticipatory cost of the robots whose future counts, for each of a batch of
@@ -536,6 +576,23 @@ mod tests {
         let goal = world.goal(&world.task("cook", "make-oats", &[]).unwrap()).unwrap();
         let base = plan_task(&g, &start, &goal).unwrap();
         (world, g, start, goal, base)
+    }
+
+    #[test]
+    fn proxies_planned_at_once_give_the_candidates_and_report_of_one_after_another() {
+        let (world, g, start, goal, base) = cook_makes_oats();
+        let serial = SamplingOptions::default();
+        let at_once = SamplingOptions { workers: crate::workers::testing::backwards(), ..serial.clone() };
+        let (a, report_a) = focused_sampling(&world, &g, &start, &goal, &base, &serial);
+        let (b, report_b) = focused_sampling(&world, &g, &start, &goal, &base, &at_once);
+        assert!(a.len() > 2, "{} candidates", a.len());
+        assert_eq!((a, report_a), (b, report_b));
+        // A spent time budget stops both at the first proxy.
+        let spent = |o: &SamplingOptions| SamplingOptions { time_budget: Some(Duration::ZERO), ..o.clone() };
+        let (a, report_a) = focused_sampling(&world, &g, &start, &goal, &base, &spent(&serial));
+        let (b, report_b) = focused_sampling(&world, &g, &start, &goal, &base, &spent(&at_once));
+        assert_eq!((a.len(), report_a.proposed), (1, 0));
+        assert_eq!((b.len(), report_b.proposed), (1, 0));
     }
 
     #[test]

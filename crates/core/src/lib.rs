@@ -3,8 +3,9 @@
 //! Courteous anticipatory planning for robots that share a persistent world. The modules are
 //! the paper's concepts, each importing only those above it in this list:
 //!
-//! - [`error`] and [`cost`], below everything: what can go wrong, and the cost unit (tenths of
-//!   a second in plans, seconds for people);
+//! - [`error`], [`cost`] and [`workers`], below everything: what can go wrong, the cost unit
+//!   (tenths of a second in plans, seconds for people), and the threads a caller may lend to a
+//!   step's independent searches;
 //! - [`world`]: the seeded restaurant and home — floor plans and walking times, robots, objects,
 //!   [`Responsibilities`], tasks, hand edits — rendered to PDDL or grounded once per world;
 //! - [`planning`]: the search portfolio that plans one task, help calls, the failed-task cost
@@ -18,8 +19,9 @@
 //! - [`run`]: persistent sequences, interactive sessions and their scenarios, the paper's
 //!   experiments and statistics, training data.
 //!
-//! Pure Rust, no threads or files: it compiles to wasm32 unchanged. Randomness comes only from
-//! seeds passed in.
+//! Pure Rust, no threads of its own and no files: it compiles to wasm32 unchanged (a native
+//! caller may lend [`workers::Workers`]; the answers do not depend on them). Randomness comes
+//! only from seeds passed in.
 
 pub mod anticipatory_cost;
 pub mod cost;
@@ -28,6 +30,7 @@ pub mod focused_sampling;
 pub mod planning;
 pub mod policy;
 pub mod run;
+pub mod workers;
 pub mod world;
 
 pub use anticipatory_cost::{Estimator, EstimatorKind, OracleEstimator, Shared};
@@ -44,6 +47,7 @@ pub use run::sequence::{
     assign, draw_sequence, run_sequence, run_sequence_with, simulate, Assignment, SequenceResult, StepRecord,
 };
 pub use run::session::{Session, StepView};
+pub use workers::{StepWorkers, Workers};
 pub use world::fact::Fact;
 pub use world::task::{Responsibilities, Task};
 pub use world::{Object, Robot, World, WorldKind};

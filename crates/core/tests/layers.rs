@@ -8,9 +8,18 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 
-/// The layers, first to last; `error` and `cost` are below all.
-const LAYERS: [&str; 8] =
-    ["error", "cost", "world", "planning", "anticipatory_cost", "focused_sampling", "policy", "run"];
+/// The layers, first to last; `error`, `cost` and `workers` are below all.
+const LAYERS: [&str; 9] = [
+    "error",
+    "cost",
+    "workers",
+    "world",
+    "planning",
+    "anticipatory_cost",
+    "focused_sampling",
+    "policy",
+    "run",
+];
 
 /// Every `crate::a::b...` path in `code` (comments left out), as its segments; a group
 /// (`crate::world::{fact, layout::Point}`) gives one path per item.

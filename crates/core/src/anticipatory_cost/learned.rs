@@ -11,6 +11,7 @@ use crate::anticipatory_cost::scene_graph::{node_count_of, scene_graph, FeatureS
 use crate::anticipatory_cost::Estimator;
 use crate::cost::tenths;
 use crate::error::CoreError;
+use crate::workers::StepWorkers;
 use crate::world::{World, WorldKind};
 use courtesy_planner::State;
 use std::collections::HashMap;
@@ -171,10 +172,12 @@ impl RobotModel {
     }
 }
 
-/// `V_ap^r(s)` from each robot's learned model.
+/// `V_ap^r(s)` from each robot's learned model; the robots' models of one batch run on the
+/// workers lent to it ([`Estimator::lend_workers`]), each on its own.
 pub struct LearnedEstimator {
     world: World,
     models: HashMap<String, RobotModel>,
+    workers: StepWorkers,
 }
 
 impl LearnedEstimator {
@@ -212,7 +215,7 @@ impl LearnedEstimator {
             })?;
             models.insert(id.clone(), RobotModel::from_bytes(world.kind, id, &bytes)?);
         }
-        Ok(LearnedEstimator { world: world.clone(), models })
+        Ok(LearnedEstimator { world: world.clone(), models, workers: StepWorkers::default() })
     }
 }
 
@@ -242,7 +245,7 @@ impl Estimator for LearnedEstimator {
             adj.extend(g.adjacency());
         }
         let mask = vec![1.0; b * n];
-        let mut per_robot = Vec::with_capacity(robots.len());
+        let mut models = Vec::with_capacity(robots.len());
         for r in robots {
             let model = match self.models.get(r) {
                 Some(m) => m,
@@ -259,10 +262,19 @@ impl Estimator for LearnedEstimator {
                     });
                 }
             };
-            per_robot.push(model.run(b, n, &x, &adj, &mask)?);
+            models.push(model);
         }
+        let per_robot = self
+            .workers
+            .map(&models, |model| model.run(b, n, &x, &adj, &mask))
+            .into_iter()
+            .collect::<Result<Vec<_>, CoreError>>()?;
         // The models answer in seconds; estimators speak in plan-cost units.
         Ok((0..b).map(|i| per_robot.iter().map(|v| tenths(f64::from(v[i]))).collect()).collect())
+    }
+
+    fn lend_workers(&mut self, workers: &StepWorkers) {
+        self.workers = workers.clone();
     }
 }
 
@@ -288,6 +300,25 @@ mod tests {
         assert!(err.contains("cleaner") && err.contains("has the models of cook, server only"), "{err}");
         let err = LearnedEstimator::for_robots(&world, &["waiter".to_string()], bytes).err().unwrap();
         assert!(err.to_string().contains("unknown robot `waiter`"), "{err}");
+    }
+
+    #[cfg(feature = "shipped-models")]
+    #[test]
+    fn models_run_on_lent_workers_answer_what_they_answer_one_after_another() {
+        let world = World::generate(WorldKind::Restaurant, 2);
+        let robots = world.robot_ids();
+        let first = world.initial_state(&robots).unwrap();
+        let states: Vec<State> = robots.iter().map(|r| world.with_acting(&first, r).unwrap()).collect();
+        let mut serial = LearnedEstimator::shipped(&world).unwrap();
+        let mut at_once = LearnedEstimator::shipped(&world).unwrap();
+        at_once.lend_workers(&crate::workers::testing::backwards());
+        let a = serial.anticipatory_costs(&states, &robots).unwrap();
+        assert_eq!(a, at_once.anticipatory_costs(&states, &robots).unwrap());
+        assert!(a.iter().all(|row| row.len() == robots.len()));
+        let mut with_a_stranger = robots.clone();
+        with_a_stranger.push("butler".into());
+        let err = at_once.anticipatory_costs(&states, &with_a_stranger).unwrap_err().to_string();
+        assert!(err.contains("unknown robot `butler`"), "{err}");
     }
 
     #[test]

@@ -14,6 +14,7 @@ pub mod scene_graph;
 pub use oracle::OracleEstimator;
 
 use crate::error::CoreError;
+use crate::workers::StepWorkers;
 use crate::world::World;
 use courtesy_planner::State;
 use serde::{Deserialize, Serialize};
@@ -41,6 +42,10 @@ pub trait Estimator {
     fn screening_costs(&mut self, states: &[State], robots: &[String]) -> Result<Vec<Vec<f64>>, CoreError> {
         self.anticipatory_costs(states, robots)
     }
+
+    /// Lends the estimator a step's workers for the searches a batch needs (the oracle plans
+    /// each robot's tasks from each state on its own); one that searches nothing ignores them.
+    fn lend_workers(&mut self, _workers: &StepWorkers) {}
 }
 
 /// An estimator whose candidates are proposed by another's screen: `exact` judges the
@@ -73,6 +78,11 @@ impl<E: Estimator, S: Estimator> Estimator for ScreenedBy<E, S> {
 
     fn screening_costs(&mut self, states: &[State], robots: &[String]) -> Result<Vec<Vec<f64>>, CoreError> {
         self.screen.anticipatory_costs(states, robots)
+    }
+
+    fn lend_workers(&mut self, workers: &StepWorkers) {
+        self.exact.lend_workers(workers);
+        self.screen.lend_workers(workers);
     }
 }
 
@@ -114,6 +124,10 @@ impl<E: Estimator> Estimator for Shared<E> {
     fn screening_costs(&mut self, states: &[State], robots: &[String]) -> Result<Vec<Vec<f64>>, CoreError> {
         self.0.borrow_mut().screening_costs(states, robots)
     }
+
+    fn lend_workers(&mut self, workers: &StepWorkers) {
+        self.0.borrow_mut().lend_workers(workers);
+    }
 }
 
 impl Estimator for Box<dyn Estimator> {
@@ -135,6 +149,10 @@ impl Estimator for Box<dyn Estimator> {
 
     fn screening_costs(&mut self, states: &[State], robots: &[String]) -> Result<Vec<Vec<f64>>, CoreError> {
         self.as_mut().screening_costs(states, robots)
+    }
+
+    fn lend_workers(&mut self, workers: &StepWorkers) {
+        self.as_mut().lend_workers(workers);
     }
 }
 

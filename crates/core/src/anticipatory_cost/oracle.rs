@@ -6,6 +6,7 @@ use crate::anticipatory_cost::Estimator;
 use crate::error::CoreError;
 use crate::planning::FAILED_TASK_COST;
 use crate::planning::{plan_task, relaxed_unsolvable};
+use crate::workers::StepWorkers;
 use crate::world::task::Task;
 use crate::world::World;
 use courtesy_planner::{Goal, Grounded, State};
@@ -16,13 +17,16 @@ use std::sync::Arc;
 /// that need doing in s, their probabilities renormalised ([`expectation`]), with the plan
 /// found by the same searches the robots execute ([`plan_task`]); a task with no plan counts
 /// [`FAILED_TASK_COST`], as it does in a sequence. Values are cached by (robot, state): the
-/// terminal states of candidate plans repeat across steps and policies.
+/// terminal states of candidate plans repeat across steps and policies. The values a batch
+/// misses are planned on the workers lent to it ([`Estimator::lend_workers`]), each (robot,
+/// state) on its own.
 pub struct OracleEstimator {
     world: World,
     grounded: Arc<Grounded>,
     goals: HashMap<String, Vec<(Task, Goal, f64)>>,
     cache: HashMap<(usize, State), f64>,
     searches: u64,
+    workers: StepWorkers,
 }
 
 impl OracleEstimator {
@@ -38,7 +42,14 @@ impl OracleEstimator {
                 .collect::<Result<Vec<_>, CoreError>>()?;
             goals.insert(r.robot.clone(), tasks);
         }
-        Ok(OracleEstimator { world: world.clone(), grounded, goals, cache: HashMap::new(), searches: 0 })
+        Ok(OracleEstimator {
+            world: world.clone(),
+            grounded,
+            goals,
+            cache: HashMap::new(),
+            searches: 0,
+            workers: StepWorkers::default(),
+        })
     }
 
     /// How many task searches the oracle has run (cache misses times tasks).
@@ -50,16 +61,17 @@ impl OracleEstimator {
     /// probability: the terms of the expectation, for people who want to see them.
     pub fn task_costs(&mut self, state: &State, robot: &str) -> Result<Vec<(Task, f64, u64)>, CoreError> {
         let start = self.world.with_acting(state, robot)?;
-        Ok(self.costs_from(&start, robot)?.into_iter().map(|t| (t.task, t.probability, t.cost)).collect())
+        let terms = self.costs_from(&start, robot)?;
+        self.searches += terms.len() as u64;
+        Ok(terms.into_iter().map(|t| (t.task, t.probability, t.cost)).collect())
     }
 
     /// The terms of the expectation from `start`, in which `robot` (checked) already acts.
-    fn costs_from(&mut self, start: &State, robot: &str) -> Result<Vec<Term>, CoreError> {
+    fn costs_from(&self, start: &State, robot: &str) -> Result<Vec<Term>, CoreError> {
         // Every robot has responsibilities.
         let tasks = &self.goals[robot];
         let mut out = Vec::with_capacity(tasks.len());
         for (task, goal, p) in tasks {
-            self.searches += 1;
             // Each task starts where the world puts it (a make-* throws out stale food).
             let (from, _) = self.world.start_of(start, task)?;
             let (cost, replacement) = match plan_task(&self.grounded, &from, goal) {
@@ -71,14 +83,38 @@ impl OracleEstimator {
         Ok(out)
     }
 
-    fn value(&mut self, state: &State, robot: &str) -> Result<f64, CoreError> {
-        let key = (self.world.robot_index(robot)?, self.world.with_acting(state, robot)?);
-        if let Some(&v) = self.cache.get(&key) {
-            return Ok(v);
+    /// `V_ap` of each of `robots` from each of `states`: the cached values, and the others
+    /// planned on the workers, each (robot, state) missing from the cache once.
+    fn values(&mut self, states: &[State], robots: &[String]) -> Result<Vec<Vec<f64>>, CoreError> {
+        let mut keys = Vec::with_capacity(states.len());
+        for state in states {
+            let row = robots
+                .iter()
+                .map(|r| Ok((self.world.robot_index(r)?, self.world.with_acting(state, r)?)))
+                .collect::<Result<Vec<_>, CoreError>>()?;
+            keys.push(row);
         }
-        let v = expectation(&self.costs_from(&key.1, robot)?);
-        self.cache.insert(key, v);
-        Ok(v)
+        let mut missing: Vec<(&str, &(usize, State))> = Vec::new();
+        let mut queued: std::collections::HashSet<&(usize, State)> = std::collections::HashSet::new();
+        for row in &keys {
+            for (robot, key) in robots.iter().zip(row) {
+                if !self.cache.contains_key(key) && queued.insert(key) {
+                    missing.push((robot, key));
+                }
+            }
+        }
+        let oracle = &*self;
+        let planned = self.workers.map(&missing, |&(robot, key)| oracle.costs_from(&key.1, robot));
+        let mut found = Vec::with_capacity(missing.len());
+        for ((_, key), terms) in missing.into_iter().zip(planned) {
+            let terms = terms?;
+            found.push((key.clone(), terms.len() as u64, expectation(&terms)));
+        }
+        for (key, searches, v) in found {
+            self.searches += searches;
+            self.cache.insert(key, v);
+        }
+        Ok(keys.iter().map(|row| row.iter().map(|key| self.cache[key]).collect()).collect())
     }
 }
 
@@ -125,7 +161,11 @@ impl Estimator for OracleEstimator {
         states: &[State],
         robots: &[String],
     ) -> Result<Vec<Vec<f64>>, CoreError> {
-        states.iter().map(|s| robots.iter().map(|r| self.value(s, r)).collect()).collect()
+        self.values(states, robots)
+    }
+
+    fn lend_workers(&mut self, workers: &StepWorkers) {
+        self.workers = workers.clone();
     }
 }
 
@@ -159,6 +199,30 @@ mod tests {
         assert_eq!(again, v);
         assert_eq!(oracle.searches(), after_terms, "a cached state was planned again");
         assert!(searches > 0);
+    }
+
+    #[test]
+    fn workers_lent_to_the_oracle_change_no_value_and_no_count() {
+        let world = World::generate(WorldKind::Restaurant, 5);
+        let robots = world.robot_ids();
+        let first = world.initial_state(&robots).unwrap();
+        let cook = world.with_acting(&first, "cook").unwrap();
+        let oats = world.goal(&world.task("cook", "make-oats", &[]).unwrap()).unwrap();
+        let grounded = world.grounded().unwrap();
+        let cooked =
+            crate::planning::plan_task(&grounded, &cook, &oats).unwrap().end_state(grounded.task(), &cook);
+        // A state twice in one batch is planned once.
+        let states = [first.clone(), cooked, first];
+        let mut serial = OracleEstimator::new(&world).unwrap();
+        let mut at_once = OracleEstimator::new(&world).unwrap();
+        at_once.lend_workers(&crate::workers::testing::backwards());
+        let a = serial.anticipatory_costs(&states, &robots).unwrap();
+        let b = at_once.anticipatory_costs(&states, &robots).unwrap();
+        assert_eq!(a, b);
+        assert_eq!(a[0], a[2]);
+        assert_eq!(serial.searches(), at_once.searches());
+        let tasks: usize = robots.iter().map(|r| world.responsibilities(r).unwrap().tasks.len()).sum();
+        assert_eq!(serial.searches() as usize, 2 * tasks);
     }
 
     #[test]

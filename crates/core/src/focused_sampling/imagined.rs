@@ -11,17 +11,15 @@
 //! while the searches stay as few as the narrow pool's.
 
 use super::{
-    interleave, joint, object_proposals, proxy_goal, screen_each, touched_objects, within_bounds, Candidate,
-    Proxy, SamplingOptions, SamplingReport, Screen,
+    interleave, joint, object_proposals, proxy_goal, screen_each, searched_at_once, touched_objects,
+    within_bounds, Candidate, Proxy, SamplingOptions, SamplingReport, Screen,
 };
 use crate::error::CoreError;
-use crate::planning::proxy_search_portfolio;
 use crate::world::edit::{apply_to_state, Edit};
 use crate::world::World;
 use courtesy_planner::{Goal, Grounded, Plan, State};
 use serde::{Deserialize, Serialize};
 use std::collections::HashSet;
-use web_time::Instant;
 
 /// How wide the imagined pool is and how much of it is planned.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -89,14 +87,11 @@ pub fn imagined_sampling(
     order.truncate(wide.plan_best);
     let mut out = vec![first];
     seen = HashSet::from([base_end]);
-    let portfolio = proxy_search_portfolio();
-    let clock = Instant::now();
-    for i in order {
-        if options.time_budget.is_some_and(|b| clock.elapsed() > b) {
-            break;
-        }
-        let (_, proxy, proxy_goal) = &imagined[i];
-        let Some(plan) = report.search(grounded, start, proxy_goal, &portfolio) else { continue };
+    let planned: Vec<&(State, Proxy, Goal)> = order.iter().map(|&i| &imagined[i]).collect();
+    let searched = searched_at_once(options, grounded, start, &planned, |(_, _, g)| Some(g));
+    for ((_, proxy, _), search) in planned.into_iter().zip(searched) {
+        let Some(Some(search)) = search else { break };
+        let Some(plan) = report.count(search) else { continue };
         let end = plan.end_state(task, start);
         let Some(help) = within_bounds(grounded, goal, base_help, &plan, &end) else { continue };
         if !seen.insert(end.clone()) {
@@ -281,6 +276,10 @@ mod tests {
         let (candidates, report) =
             imagined_sampling(&world, &g, &start, &goal, &base, &options, &mut sink).unwrap();
         assert!(report.screened_in > 4 && report.planned == 4, "{report:?}");
+        // Planned at once, the same candidates and report.
+        let at_once = SamplingOptions { workers: crate::workers::testing::backwards(), ..options.clone() };
+        let again = imagined_sampling(&world, &g, &start, &goal, &base, &at_once, &mut sink).unwrap();
+        assert_eq!(again, (candidates.clone(), report));
         assert_eq!(report.screened_out, report.imagined - 4);
         assert!(report.accepted > 0 && candidates.len() == 1 + report.accepted as usize, "{report:?}");
         assert_eq!(candidates[0].plan, base);

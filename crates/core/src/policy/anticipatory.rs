@@ -57,11 +57,13 @@ pub struct Anticipatory {
 
 impl Anticipatory {
     /// The policy for `objective`, estimating with `estimator`, sampling with `sampling`.
+    /// The sampling's workers are lent to the estimator too.
     pub fn new(
         objective: Objective,
-        estimator: Box<dyn Estimator>,
+        mut estimator: Box<dyn Estimator>,
         sampling: SamplingOptions,
     ) -> Anticipatory {
+        estimator.lend_workers(&sampling.workers);
         Anticipatory { objective, estimator, sampling }
     }
 
