@@ -105,14 +105,10 @@ impl OracleEstimator {
         }
         let oracle = &*self;
         let planned = self.workers.map(&missing, |&(robot, key)| oracle.costs_from(&key.1, robot));
-        let mut found = Vec::with_capacity(missing.len());
         for ((_, key), terms) in missing.into_iter().zip(planned) {
             let terms = terms?;
-            found.push((key.clone(), terms.len() as u64, expectation(&terms)));
-        }
-        for (key, searches, v) in found {
-            self.searches += searches;
-            self.cache.insert(key, v);
+            self.searches += terms.len() as u64;
+            self.cache.insert(key.clone(), expectation(&terms));
         }
         Ok(keys.iter().map(|row| row.iter().map(|key| self.cache[key]).collect()).collect())
     }
