@@ -9,7 +9,7 @@ use crate::plot::{line_chart, Series};
 use crate::progress::{duration, Progress};
 use crate::results_file::{Header, ResultsFile};
 use crate::shard::Shard;
-use courtesy_core::focused_sampling::ImaginedScreen;
+use courtesy_core::focused_sampling::{ImaginedScreen, ProxyExpansions};
 use courtesy_core::run::experiment::ProxyProfile;
 use courtesy_core::run::experiment::{
     run_setting_sequence, summarise, Arm, ExperimentOptions, SequenceRecord, Setting, SettingSummary,
@@ -61,6 +61,11 @@ pub struct BenchArgs {
     /// plan leaves it (in the home, besides every fixture a robot's goal names for it).
     #[arg(long, default_value_t = SamplingOptions::default().placements_per_object)]
     pub placements_per_object: usize,
+    /// The expansion caps `A,G` of the searches that plan each proxy: weighted A*, then (if A*
+    /// stopped at its cap) eager greedy search. Lower caps drop the proxies that need long
+    /// searches, which is where most of a step's time goes (docs/results/README.md).
+    #[arg(long, default_value_t = ProxyExpansions::default())]
+    pub proxy_expansions: ProxyExpansions,
     /// With `--estimator learned`: screen focused sampling's proposals with the estimator, and
     /// plan from the start only those whose future could beat the best candidate (faster,
     /// and on held-out sequences less courteous; docs/results/README.md).
@@ -150,7 +155,7 @@ struct Report {
     seed: u64,
     estimator: EstimatorKind,
     /// How focused sampling proposed candidates, for people (`focused`, or imagined sampling's
-    /// breadth and, for the oracle, who screened).
+    /// breadth and, for the oracle, who screened; the proxies' caps when not the default).
     sampling: String,
     configs: Vec<Row>,
     /// The shard this run ran (`--shard`); absent from a whole or merged run's report.
@@ -287,6 +292,7 @@ fn options(args: &BenchArgs) -> ExperimentOptions {
             placements_per_object: args.placements_per_object,
             screen: args.screen,
             imagine: imagine(args),
+            proxy_expansions: args.proxy_expansions,
             workers: crate::step_threads::step_workers(args.step_threads),
             ..SamplingOptions::default()
         },
@@ -309,6 +315,7 @@ fn header(args: &BenchArgs, setting: &Setting) -> Header {
         anneal_iterations: if setting.is_proactive() { args.anneal_iterations } else { 0 },
         screen: args.screen,
         imagine: imagine(args),
+        proxy_expansions: args.proxy_expansions,
         shard: args.shard,
     }
 }
@@ -494,14 +501,21 @@ fn phase_line(arm: &str, p: &PhaseProfile) -> String {
 /// How the candidates were proposed: the narrow focused sampling, or imagined sampling (the
 /// oracle's screened by the learned models, which alone answer a pool a step in milliseconds).
 fn sampling_label(args: &BenchArgs) -> String {
-    match (args.imagine, args.estimator) {
-        (false, _) => "focused".to_string(),
-        (true, estimator) => format!(
-            "imagined (pool {}, best {} planned{})",
-            args.pool,
-            args.plan_best,
-            if estimator == EstimatorKind::Learned { "" } else { ", screened by the learned models" }
-        ),
+    let mut details = Vec::new();
+    if args.imagine {
+        details.push(format!("pool {}, best {} planned", args.pool, args.plan_best));
+        if args.estimator != EstimatorKind::Learned {
+            details.push("screened by the learned models".to_string());
+        }
+    }
+    if args.proxy_expansions != ProxyExpansions::default() {
+        details.push(format!("proxies searched to {} expansions", args.proxy_expansions));
+    }
+    let name = if args.imagine { "imagined" } else { "focused" };
+    if details.is_empty() {
+        name.to_string()
+    } else {
+        format!("{name} ({})", details.join(", "))
     }
 }
 

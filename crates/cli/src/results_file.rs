@@ -4,7 +4,7 @@
 
 use crate::load::Failure;
 use crate::shard::Shard;
-use courtesy_core::focused_sampling::ImaginedScreen;
+use courtesy_core::focused_sampling::{ImaginedScreen, ProxyExpansions};
 use courtesy_core::run::experiment::SequenceRecord;
 use courtesy_core::EstimatorKind;
 use serde::{Deserialize, Serialize};
@@ -47,6 +47,10 @@ pub struct Header {
     /// written without it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub imagine: Option<ImaginedScreen>,
+    /// The proxies' expansion caps (`--proxy-expansions`); absent from results files written
+    /// with the default caps, or before the option existed.
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub proxy_expansions: ProxyExpansions,
     /// The shard of the sequences this file holds (`--shard`); absent when it holds them all.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shard: Option<Shard>,
@@ -54,6 +58,10 @@ pub struct Header {
 
 fn default_placements() -> usize {
     4
+}
+
+fn is_default(caps: &ProxyExpansions) -> bool {
+    *caps == ProxyExpansions::default()
 }
 
 /// An open results file: its finished sequences, and where new ones are appended.

@@ -389,6 +389,41 @@ fn bench_imagines_a_wide_pool_with_either_estimator_and_says_who_screened() {
 }
 
 #[test]
+fn bench_caps_the_proxies_searches_as_a_setting_of_its_own() {
+    let out = temp_dir("bench-proxy-expansions");
+    let o = out.to_str().unwrap();
+    let args = |caps: &'static str| {
+        let fixed = ["bench", "--robots", "cook,server", "--sequences", "1", "--tasks-per-robot", "2"];
+        let rest = ["--estimator", "learned", "--proxy-expansions", caps, "--out", o, "--threads", "1"];
+        fixed.into_iter().chain(rest).collect::<Vec<_>>()
+    };
+    let (code, stdout, stderr) = run(&args("0,1"));
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    assert!(
+        stdout.contains("learned estimator, focused (proxies searched to 0,1 expansions) sampling"),
+        "{stdout}"
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("restaurant.json")).unwrap()).unwrap();
+    assert_eq!(v["sampling"], "focused (proxies searched to 0,1 expansions)");
+    // One greedy expansion solves no proxy of these tasks: the base plan is every candidate.
+    let proxies = &v["configs"][0]["policies"]["courteous"]["phases"]["proxies"];
+    assert!(proxies["planned"].as_f64().unwrap() > 0.0, "{proxies}");
+    assert_eq!(proxies["solved"].as_f64(), Some(0.0), "{proxies}");
+    // Other caps are other settings; the default caps write the header they always wrote.
+    let (code, _, stderr) = run(&args("300,1000"));
+    assert_eq!(code, 1);
+    assert!(stderr.contains("holds results for other settings"), "{stderr}");
+    std::fs::remove_dir_all(&out).ok();
+    std::fs::create_dir_all(&out).unwrap();
+    let (code, _, stderr) = run(&args("300,1000"));
+    assert_eq!(code, 0, "{stderr}");
+    let header = std::fs::read_to_string(out.join("restaurant-cook+server.jsonl")).unwrap();
+    assert!(!header.lines().next().unwrap().contains("proxy_expansions"), "{header}");
+    std::fs::remove_dir_all(out).ok();
+}
+
+#[test]
 fn bench_refuses_bad_settings_with_clear_errors() {
     let out = temp_dir("bench-bad");
     let o = out.to_str().unwrap();
@@ -423,6 +458,11 @@ fn bench_refuses_bad_settings_with_clear_errors() {
     let (code, _, stderr) = run(&[&learned[..], &["--pool", "10"]].concat());
     assert_eq!(code, 1);
     assert!(stderr.contains("--imagine"), "--pool without --imagine: {stderr}");
+    for caps in ["300", "0,0", "many,1000"] {
+        let (code, _, stderr) = run(&[&learned[..], &["--proxy-expansions", caps]].concat());
+        assert_eq!(code, 1);
+        assert!(stderr.contains("--proxy-expansions") && stderr.contains(&format!("`{caps}`")), "{stderr}");
+    }
     // Results of other settings in --out are not mixed in silently.
     let args = ["bench", "--robots", "cook", "--sequences", "1", "--tasks-per-robot", "1", "--out", o];
     assert_eq!(run(&args).0, 0);

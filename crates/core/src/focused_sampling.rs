@@ -62,6 +62,10 @@ pub struct SamplingOptions {
     /// cannot screen (the oracle alone) samples as without it; `courtesy bench` gives the oracle
     /// the learned models' screen ([`crate::anticipatory_cost::ScreenedBy`]).
     pub imagine: Option<ImaginedScreen>,
+    /// The expansion caps of the two searches that plan each proxy, weighted A* and then eager
+    /// greedy search ([`proxy_search_portfolio`]). Most of a step's time is spent where a
+    /// proxy reaches them: lower caps give fewer candidates and faster steps.
+    pub proxy_expansions: ProxyExpansions,
     /// The threads that plan a step's proxies at once (one after another by default, and
     /// always in the browser). The candidates are gathered in the proxies' order, so they are
     /// the same for any number; it is not part of a run's settings.
@@ -77,8 +81,61 @@ impl Default for SamplingOptions {
             time_budget: None,
             screen: false,
             imagine: None,
+            proxy_expansions: ProxyExpansions::default(),
             workers: StepWorkers::default(),
         }
+    }
+}
+
+impl SamplingOptions {
+    /// The searches that plan each proxy: [`proxy_search_portfolio`] under these caps.
+    pub fn proxy_portfolio(&self) -> [SearchOptions; 2] {
+        let [mut astar, mut greedy] = proxy_search_portfolio();
+        astar.max_expansions = self.proxy_expansions.astar;
+        greedy.max_expansions = self.proxy_expansions.greedy;
+        [astar, greedy]
+    }
+}
+
+/// The expansion caps of a proxy's two searches ([`SamplingOptions::proxy_expansions`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ProxyExpansions {
+    /// Weighted A*'s (0: straight to greedy search).
+    pub astar: u64,
+    /// Eager greedy search's, after A* stopped at its cap.
+    pub greedy: u64,
+}
+
+impl Default for ProxyExpansions {
+    /// Those of [`proxy_search_portfolio`]: the first two stages of a task's searches.
+    fn default() -> Self {
+        let [astar, greedy] = proxy_search_portfolio();
+        ProxyExpansions { astar: astar.max_expansions, greedy: greedy.max_expansions }
+    }
+}
+
+impl std::str::FromStr for ProxyExpansions {
+    type Err = String;
+    /// `A,G`: A*'s cap, then greedy search's.
+    fn from_str(s: &str) -> Result<Self, String> {
+        let bad = || {
+            format!(
+                "`{s}` is not two expansion caps `A,G` (weighted A*'s, then greedy search's; e.g. 300,1000)"
+            )
+        };
+        let (a, g) = s.split_once(',').ok_or_else(bad)?;
+        let cap = |t: &str| t.trim().parse::<u64>().map_err(|_| bad());
+        let caps = ProxyExpansions { astar: cap(a)?, greedy: cap(g)? };
+        if caps.astar == 0 && caps.greedy == 0 {
+            return Err(format!("`{s}`: at least one of the two searches needs expansions"));
+        }
+        Ok(caps)
+    }
+}
+
+impl std::fmt::Display for ProxyExpansions {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{},{}", self.astar, self.greedy)
     }
 }
 
@@ -235,7 +292,7 @@ pub fn focused_sampling(
 /// item has no goal to plan, else the search's answer and effort.
 type Searched = Option<Option<(Result<Plan, Failure>, SearchEffort)>>;
 
-/// Plans the goal `goal_of` each of `items` gives from `start` with [`proxy_search_portfolio`],
+/// Plans the goal `goal_of` each of `items` gives from `start` with the proxies' searches,
 /// on the sampling's workers, the answers in the items' order. Each search is on its own (the
 /// same grounded task and start, a portfolio of its own), so they may run at once; the time
 /// budget, if any, is checked as each starts, as it was when they ran one after another.
@@ -251,7 +308,7 @@ fn searched_at_once<T: Sync>(
         if options.time_budget.is_some_and(|b| clock.elapsed() > b) {
             return None;
         }
-        Some(goal_of(item).map(|goal| plan_with_effort(grounded, start, goal, &proxy_search_portfolio())))
+        Some(goal_of(item).map(|goal| plan_with_effort(grounded, start, goal, &options.proxy_portfolio())))
     })
 }
 
@@ -292,7 +349,7 @@ pub fn screened_sampling(
     let mut seen: HashSet<State> = HashSet::from([base_end.clone()]);
     let mut out = vec![first];
     let mut report = SamplingReport::default();
-    let portfolio = proxy_search_portfolio();
+    let portfolio = options.proxy_portfolio();
     // Each proxy's composed plan, from the base plan's end.
     let mut composed: Vec<(Goal, usize)> = Vec::new();
     for proxy in proposals(world, grounded, start, base, &base_end, options) {
@@ -593,6 +650,40 @@ mod tests {
         let (b, report_b) = focused_sampling(&world, &g, &start, &goal, &base, &spent(&at_once));
         assert_eq!((a.len(), report_a.proposed), (1, 0));
         assert_eq!((b.len(), report_b.proposed), (1, 0));
+    }
+
+    #[test]
+    fn the_proxies_searches_stop_at_the_sampling_options_caps() {
+        let (world, g, start, goal, base) = cook_makes_oats();
+        let [astar, greedy] = SamplingOptions::default().proxy_portfolio();
+        assert_eq!(
+            (astar.max_expansions, greedy.max_expansions),
+            (proxy_search_portfolio()[0].max_expansions, proxy_search_portfolio()[1].max_expansions)
+        );
+        let (wide, wide_report) =
+            focused_sampling(&world, &g, &start, &goal, &base, &SamplingOptions::default());
+        assert!(wide.len() > 2 && wide_report.solved > 0, "{wide_report:?}");
+        // Without expansions no proxy is solved (none holds at the start), yet each is planned.
+        let capped = SamplingOptions {
+            proxy_expansions: ProxyExpansions { astar: 0, greedy: 0 },
+            ..SamplingOptions::default()
+        };
+        let (narrow, report) = focused_sampling(&world, &g, &start, &goal, &base, &capped);
+        assert_eq!((narrow.len(), report.solved), (1, 0), "{report:?}");
+        assert_eq!(report.planned, wide_report.planned);
+        assert!(report.evaluated < wide_report.evaluated);
+    }
+
+    #[test]
+    fn proxy_expansions_read_as_two_caps_and_refuse_anything_else() {
+        let caps: ProxyExpansions = "100, 300".parse().unwrap();
+        assert_eq!(caps, ProxyExpansions { astar: 100, greedy: 300 });
+        assert_eq!(caps.to_string().parse::<ProxyExpansions>(), Ok(caps));
+        assert_eq!(ProxyExpansions::default().to_string(), "300,1000");
+        for bad in ["300", "300,", "a,1000", "300,1000,5", "-1,300", "0,0"] {
+            let err = bad.parse::<ProxyExpansions>().unwrap_err();
+            assert!(err.contains(&format!("`{bad}`")), "{bad}: {err}");
+        }
     }
 
     #[test]
