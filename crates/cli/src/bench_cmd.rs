@@ -480,7 +480,7 @@ fn phase_line(arm: &str, p: &PhaseProfile) -> String {
     let x = &p.proxies;
     format!(
         "{arm} step phases, ms mean/median/p95/max over {} steps: base plan {}, sampling {}, estimation {}, choice {}; whole step {}\n    \
-         proxies per step: {:.1} proposed, {:.1} planned, {:.1} solved, {:.1} kept{}; states expanded per solved proxy {:.0}, per unsolved {:.0}; {:.0} evaluations per step",
+         proxies per step: {:.1} proposed, {}{:.1} planned, {:.1} solved, {:.1} kept{}; states expanded per solved proxy {:.0}, per unsolved {:.0}; {:.0} evaluations per step",
         p.steps,
         f(&p.base_plan),
         f(&p.sampling),
@@ -488,6 +488,7 @@ fn phase_line(arm: &str, p: &PhaseProfile) -> String {
         f(&p.choice),
         f(&p.total),
         x.proposed,
+        needing_help(x),
         x.planned,
         x.solved,
         x.accepted,
@@ -516,6 +517,15 @@ fn sampling_label(args: &BenchArgs) -> String {
         name.to_string()
     } else {
         format!("{name} ({})", details.join(", "))
+    }
+}
+
+/// The proxies proven to need more help than the base plan, if any were.
+fn needing_help(x: &ProxyProfile) -> String {
+    if x.needs_help > 0.0 {
+        format!("{:.1} proven to need more help, ", x.needs_help)
+    } else {
+        String::new()
     }
 }
 

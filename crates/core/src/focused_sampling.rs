@@ -26,12 +26,17 @@
 //! beats the base plan's are planned.
 
 use crate::error::CoreError;
-use crate::planning::{help_calls, plan_with_effort, proxy_search_portfolio, Failure, SearchEffort};
+use crate::planning::{
+    help_calls, operators_without_help, plan_with_effort, proxy_search_portfolio, Failure, SearchEffort,
+};
 use crate::workers::StepWorkers;
 use crate::world::edit::Edit;
 use crate::world::{restaurant, World, WorldKind};
-use courtesy_planner::{Conjunction, FactId, Goal, Grounded, Plan, SearchOptions, State};
+use courtesy_planner::{
+    Conjunction, FactId, Goal, Grounded, OpId, PairReachability, Plan, SearchOptions, State,
+};
 use serde::{Deserialize, Serialize};
+use std::cell::OnceCell;
 use std::collections::HashSet;
 use web_time::{Duration, Instant};
 
@@ -204,6 +209,10 @@ pub struct SamplingReport {
     /// (the best of them are planned).
     #[serde(default)]
     pub screened_in: u32,
+    /// Proxies not planned because every plan for them calls more help than the base plan
+    /// ([`HelpProof`]): planned, they would have been rejected.
+    #[serde(default)]
+    pub needs_help: u32,
 }
 
 impl SamplingReport {
@@ -248,6 +257,67 @@ pub(crate) struct Proxy {
     pub(crate) edits: Vec<Edit>,
 }
 
+/// Which proxies only plans with more help than the base plan's reach: whatever plan a search
+/// found for them would be rejected ([`within_bounds`]), so skipping their searches leaves the
+/// candidates as they were. They are a fifth of a three-robot step's search effort (a cook
+/// asked to leave a pan clean, a server to leave a box full).
+///
+/// The proof is h² pair reachability from where their searches start, with some help actions
+/// left out: a goal that it does not reach without a set of actions has no plan without one
+/// of them. The help actions are split into the base plan's, each on its own, and all others;
+/// every part proven necessary is a help call of its own, since the parts share no action, so
+/// when more parts are necessary than the base plan calls help, every plan calls more.
+struct HelpProof<'a> {
+    grounded: &'a Grounded,
+    from: &'a State,
+    /// The task's operators other than help actions; `None` when it has none.
+    without_help: Option<Vec<bool>>,
+    /// The help calls allowed, and the help actions among them (each once).
+    allowed: usize,
+    allowed_ops: Vec<OpId>,
+    /// The pairs without the help actions outside `allowed_ops`, then without each of them,
+    /// each computed when first asked (a few milliseconds); `None` inside when the task has too
+    /// many literals.
+    others: OnceCell<Option<PairReachability>>,
+    each: Vec<OnceCell<Option<PairReachability>>>,
+}
+
+impl<'a> HelpProof<'a> {
+    /// For plans from `from` that may call help `allowed` times, by the help actions of `plan`
+    /// (the base plan, or none).
+    fn new(grounded: &'a Grounded, from: &'a State, plan: Option<&Plan>) -> Self {
+        let without_help = operators_without_help(grounded);
+        let mut allowed_ops: Vec<OpId> = match (&without_help, plan) {
+            (Some(keep), Some(plan)) => plan.ops.iter().copied().filter(|&o| !keep[o as usize]).collect(),
+            _ => Vec::new(),
+        };
+        let allowed = allowed_ops.len();
+        allowed_ops.sort_unstable();
+        allowed_ops.dedup();
+        let each = allowed_ops.iter().map(|_| OnceCell::new()).collect();
+        HelpProof { grounded, from, without_help, allowed, allowed_ops, others: OnceCell::new(), each }
+    }
+
+    /// Whether every plan from `from` to `goal` is proven to call help more than allowed.
+    fn needs_more_help(&self, goal: &Goal) -> bool {
+        let Some(without_help) = &self.without_help else { return false };
+        // A help action called twice is one part for two calls: the parts cannot outnumber them.
+        if self.allowed_ops.len() < self.allowed {
+            return false;
+        }
+        let unreached = |cell: &OnceCell<Option<PairReachability>>, keep: &dyn Fn(usize) -> bool| {
+            let pairs = cell.get_or_init(|| {
+                let keep: Vec<bool> = (0..without_help.len()).map(keep).collect();
+                PairReachability::from_state_with(self.grounded.task(), self.from, &keep)
+            });
+            pairs.as_ref().is_some_and(|p| !p.reaches(goal))
+        };
+        let allowed = |o: usize| self.allowed_ops.binary_search(&(o as OpId)).is_ok();
+        unreached(&self.others, &|o| without_help[o] || allowed(o))
+            && self.allowed_ops.iter().zip(&self.each).all(|(&a, cell)| unreached(cell, &|o| o != a as usize))
+    }
+}
+
 /// The candidates for reaching `goal` from `start`: the base plan first, then the solved,
 /// accepted, distinct proxies in the order they were proposed; and what became of the proxies.
 pub fn focused_sampling(
@@ -264,16 +334,22 @@ pub fn focused_sampling(
     let mut seen: HashSet<State> = HashSet::from([base_end.clone()]);
     let mut out = vec![first];
     let mut report = SamplingReport::default();
-    let proposed: Vec<(Proxy, Option<Goal>)> = proposals(world, grounded, start, base, &base_end, options)
-        .map(|proxy| {
-            let proxy_goal = proxy_goal(goal, &proxy, &base_end);
-            (proxy, proxy_goal)
-        })
-        .collect();
-    let searched = searched_at_once(options, grounded, start, &proposed, |(_, g)| g.as_ref());
-    for ((proxy, _), search) in proposed.into_iter().zip(searched) {
+    let help = HelpProof::new(grounded, start, Some(base));
+    let proposed: Vec<(Proxy, Option<Goal>, bool)> =
+        proposals(world, grounded, start, base, &base_end, options)
+            .map(|proxy| {
+                let proxy_goal = proxy_goal(goal, &proxy, &base_end);
+                let needs_help = proxy_goal.as_ref().is_some_and(|g| help.needs_more_help(g));
+                (proxy, proxy_goal, needs_help)
+            })
+            .collect();
+    let searched = searched_at_once(options, grounded, start, &proposed, |(_, g, needs_help)| {
+        g.as_ref().filter(|_| !needs_help)
+    });
+    for ((proxy, _, needs_help), search) in proposed.into_iter().zip(searched) {
         let Some(search) = search else { break };
         report.proposed += 1;
+        report.needs_help += u32::from(needs_help);
         let Some(search) = search else { continue };
         let Some(plan) = report.count(search) else { continue };
         let end = plan.end_state(task, start);
@@ -350,11 +426,18 @@ pub fn screened_sampling(
     let mut out = vec![first];
     let mut report = SamplingReport::default();
     let portfolio = options.proxy_portfolio();
+    let (help_after, help_before) =
+        // A suffix after the base plan may call no help of its own.
+        (HelpProof::new(grounded, &base_end, None), HelpProof::new(grounded, start, Some(base)));
     // Each proxy's composed plan, from the base plan's end.
     let mut composed: Vec<(Goal, usize)> = Vec::new();
     for proxy in proposals(world, grounded, start, base, &base_end, options) {
         report.proposed += 1;
         let Some(proxy_goal) = proxy_goal(goal, &proxy, &base_end) else { continue };
+        if help_after.needs_more_help(&proxy_goal) {
+            report.needs_help += 1;
+            continue;
+        }
         let Some(suffix) = report.search(grounded, &base_end, &proxy_goal, &portfolio[..1]) else { continue };
         let plan = Plan {
             ops: base.ops.iter().chain(&suffix.ops).copied().collect(),
@@ -380,6 +463,10 @@ pub fn screened_sampling(
     for (bound, proxy_goal, i) in order {
         if bound >= best_total {
             report.screened_out += 1;
+            continue;
+        }
+        if help_before.needs_more_help(&proxy_goal) {
+            report.needs_help += 1;
             continue;
         }
         let Some(plan) = report.search(grounded, start, &proxy_goal, &portfolio) else { continue };
@@ -672,6 +759,47 @@ mod tests {
         assert_eq!((narrow.len(), report.solved), (1, 0), "{report:?}");
         assert_eq!(report.planned, wide_report.planned);
         assert!(report.evaluated < wide_report.evaluated);
+    }
+
+    /// In a three-robot restaurant, the proxies that [`HelpProof`] keeps from their searches:
+    /// whatever plan the proxies' searches find for one calls more help than the base plan, so
+    /// it could not have been a candidate. Tasks whose base plan calls help and tasks whose plan
+    /// calls none both have such proxies.
+    #[test]
+    fn proxies_proven_to_need_more_help_would_have_been_rejected() {
+        let robots: Vec<String> = ["cook", "server", "cleaner"].map(String::from).to_vec();
+        let world = World::generate(WorldKind::Restaurant, 1);
+        let g = world.grounded().unwrap();
+        let options = SamplingOptions::default();
+        let init = world.initial_state(&robots).unwrap();
+        let mut proven = [0, 0];
+        for r in &world.responsibilities {
+            for (task, _) in &r.tasks {
+                let start = world.with_acting(&init, &task.robot).unwrap();
+                let goal = world.goal(task).unwrap();
+                let Ok(base) = plan_task(&g, &start, &goal) else { continue };
+                let base_end = base.end_state(g.task(), &start);
+                let base_help = help_calls(&g, &base);
+                let help = HelpProof::new(&g, &start, Some(&base));
+                let (_, report) = focused_sampling(&world, &g, &start, &goal, &base, &options);
+                let mut here = 0;
+                for proxy in proposals(&world, &g, &start, &base, &base_end, &options) {
+                    let Some(proxy_goal) = proxy_goal(&goal, &proxy, &base_end) else { continue };
+                    if !help.needs_more_help(&proxy_goal) {
+                        continue;
+                    }
+                    here += 1;
+                    let portfolio = options.proxy_portfolio();
+                    if let Ok(plan) = plan_with_effort(&g, &start, &proxy_goal, &portfolio).0 {
+                        let calls = help_calls(&g, &plan);
+                        assert!(calls > base_help, "{:?}: {calls} help calls, base {base_help}", proxy.names);
+                    }
+                }
+                assert_eq!(report.needs_help, here, "{task:?}");
+                proven[usize::from(base_help > 0)] += here;
+            }
+        }
+        assert!(proven[0] > 0 && proven[1] > 0, "proven without help / with: {proven:?}");
     }
 
     #[test]

@@ -63,6 +63,13 @@ impl PairReachability {
     /// The pairs reachable from `state` in `task`; `None` for a task of more than
     /// [`MAX_LITERALS`] literals.
     pub fn from_state(task: &Task, state: &State) -> Option<PairReachability> {
+        Self::from_state_with(task, state, &vec![true; task.operators.len()])
+    }
+
+    /// The pairs reachable from `state` by the operators of `task` for which `keep` is true: a
+    /// goal unreached then has no plan that uses only those (one that avoids some kind of
+    /// action, say). `None` as for [`from_state`](Self::from_state).
+    pub fn from_state_with(task: &Task, state: &State, keep: &[bool]) -> Option<PairReachability> {
         let facts = task.num_facts();
         if 2 * facts > MAX_LITERALS {
             return None;
@@ -78,7 +85,8 @@ impl PairReachability {
         for &l in &holding {
             r.row_mut(l).copy_from_slice(&mask);
         }
-        let operators: Vec<LiteralOperator> = task.operators.iter().map(|o| r.literal_operator(o)).collect();
+        let kept = task.operators.iter().zip(keep).filter(|(_, &k)| k);
+        let operators: Vec<LiteralOperator> = kept.map(|(o, _)| r.literal_operator(o)).collect();
         while r.apply_all(&operators) {}
         Some(r)
     }
@@ -286,5 +294,26 @@ mod tests {
         s.insert(1);
         s.insert(2);
         assert!(PairReachability::from_state(&task, &s).unwrap().reaches(&Goal::all_of(vec![1, 2])));
+    }
+
+    /// Facts 0 "dirty", 1 "clean". Only washing (operator 1) makes the item clean: without it
+    /// "clean" is out of reach, with it reached; leaving out the pick-up changes nothing.
+    #[test]
+    fn a_goal_only_a_left_out_operator_reaches_is_not_reached() {
+        let task = Task {
+            facts: vec!["(dirty)".into(), "(clean)".into()],
+            operators: vec![op(&[], &[0], &[1]), op(&[0], &[1], &[0])],
+            init: State::empty(2),
+            goal: Goal::all_of(vec![1]),
+            has_costs: false,
+        };
+        let mut s = State::empty(2);
+        s.insert(0);
+        let clean = Goal::all_of(vec![1]);
+        let with = |keep: &[bool]| PairReachability::from_state_with(&task, &s, keep).unwrap();
+        assert!(!with(&[true, false]).reaches(&clean));
+        assert!(with(&[false, true]).reaches(&clean));
+        assert!(with(&[true, true]).reaches(&clean));
+        assert!(PairReachability::from_state(&task, &s).unwrap().reaches(&clean));
     }
 }

@@ -12,7 +12,7 @@
 
 use super::{
     interleave, joint, object_proposals, proxy_goal, screen_each, searched_at_once, touched_objects,
-    within_bounds, Candidate, Proxy, SamplingOptions, SamplingReport, Screen,
+    within_bounds, Candidate, HelpProof, Proxy, SamplingOptions, SamplingReport, Screen,
 };
 use crate::error::CoreError;
 use crate::world::edit::{apply_to_state, Edit};
@@ -87,10 +87,16 @@ pub fn imagined_sampling(
     order.truncate(wide.plan_best);
     let mut out = vec![first];
     seen = HashSet::from([base_end]);
-    let planned: Vec<&(State, Proxy, Goal)> = order.iter().map(|&i| &imagined[i]).collect();
-    let searched = searched_at_once(options, grounded, start, &planned, |(_, _, g)| Some(g));
-    for ((_, proxy, _), search) in planned.into_iter().zip(searched) {
-        let Some(Some(search)) = search else { break };
+    let help = HelpProof::new(grounded, start, Some(base));
+    let planned: Vec<(&(State, Proxy, Goal), bool)> =
+        order.iter().map(|&i| (&imagined[i], help.needs_more_help(&imagined[i].2))).collect();
+    let searched = searched_at_once(options, grounded, start, &planned, |((_, _, g), needs_help)| {
+        (!needs_help).then_some(g)
+    });
+    for (((_, proxy, _), needs_help), search) in planned.into_iter().zip(searched) {
+        let Some(search) = search else { break };
+        report.needs_help += u32::from(needs_help);
+        let Some(search) = search else { continue };
         let Some(plan) = report.count(search) else { continue };
         let end = plan.end_state(task, start);
         let Some(help) = within_bounds(grounded, goal, base_help, &plan, &end) else { continue };

@@ -211,6 +211,13 @@ pub fn relaxed_unsolvable(grounded: &Grounded, state: &State, goal: &Goal) -> bo
     !goal.holds(state) && grounded.search(state, goal, &probe).outcome == Outcome::Unsolvable
 }
 
+/// The operators of `grounded` that are not `help-*` actions (those [`help_calls`] counts);
+/// `None` when it has no help action, so that leaving them out would change nothing.
+pub fn operators_without_help(grounded: &Grounded) -> Option<Vec<bool>> {
+    let keep: Vec<bool> = grounded.task().operators.iter().map(|o| !o.name.starts_with("(help-")).collect();
+    keep.contains(&false).then_some(keep)
+}
+
 /// How many `help-*` actions `plan` calls.
 pub fn help_calls(grounded: &Grounded, plan: &Plan) -> usize {
     plan.names(grounded.task()).iter().filter(|n| n.starts_with("(help-")).count()

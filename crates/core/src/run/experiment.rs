@@ -301,6 +301,8 @@ pub struct PhaseProfile {
 pub struct ProxyProfile {
     /// Proposed per step.
     pub proposed: f64,
+    /// Proven per step to need more help than the base plan, so not planned.
+    pub needs_help: f64,
     /// Planned per step.
     pub planned: f64,
     /// Solved per step.
@@ -331,6 +333,7 @@ impl ProxyProfile {
         let ratio = |a: f64, b: f64| if b > 0.0 { a / b } else { f64::NAN };
         ProxyProfile {
             proposed: per_step(|p| p.proxies.proposed as f64),
+            needs_help: per_step(|p| p.proxies.needs_help as f64),
             planned: per_step(|p| p.proxies.planned as f64),
             solved: per_step(|p| p.proxies.solved as f64),
             accepted: per_step(|p| (p.proxies.accepted + p.proxies.composed) as f64),
