@@ -27,7 +27,8 @@
 
 use crate::error::CoreError;
 use crate::planning::{
-    help_calls, operators_without_help, plan_with_effort, proxy_search_portfolio, Failure, SearchEffort,
+    help_calls, is_help, operators_without_help, plan_with_effort, proxy_search_portfolio, Failure,
+    SearchEffort,
 };
 use crate::workers::StepWorkers;
 use crate::world::edit::Edit;
@@ -287,10 +288,8 @@ impl<'a> HelpProof<'a> {
     /// (the base plan, or none).
     fn new(grounded: &'a Grounded, from: &'a State, plan: Option<&Plan>) -> Self {
         let without_help = operators_without_help(grounded);
-        let mut allowed_ops: Vec<OpId> = match (&without_help, plan) {
-            (Some(keep), Some(plan)) => plan.ops.iter().copied().filter(|&o| !keep[o as usize]).collect(),
-            _ => Vec::new(),
-        };
+        let plan_ops = plan.map_or(&[][..], |p| &p.ops[..]);
+        let mut allowed_ops: Vec<OpId> = plan_ops.iter().copied().filter(|&o| is_help(grounded, o)).collect();
         let allowed = allowed_ops.len();
         allowed_ops.sort_unstable();
         allowed_ops.dedup();
@@ -426,9 +425,9 @@ pub fn screened_sampling(
     let mut out = vec![first];
     let mut report = SamplingReport::default();
     let portfolio = options.proxy_portfolio();
-    let (help_after, help_before) =
-        // A suffix after the base plan may call no help of its own.
-        (HelpProof::new(grounded, &base_end, None), HelpProof::new(grounded, start, Some(base)));
+    // A suffix after the base plan may call no help of its own.
+    let help_after = HelpProof::new(grounded, &base_end, None);
+    let help_before = HelpProof::new(grounded, start, Some(base));
     // Each proxy's composed plan, from the base plan's end.
     let mut composed: Vec<(Goal, usize)> = Vec::new();
     for proxy in proposals(world, grounded, start, base, &base_end, options) {

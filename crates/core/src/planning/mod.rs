@@ -6,7 +6,8 @@ use crate::error::CoreError;
 use crate::world::task::Task;
 use crate::world::World;
 use courtesy_planner::{
-    Algorithm, Cost, Goal, Grounded, HeuristicKind, Outcome, PairReachability, Plan, SearchOptions, State,
+    Algorithm, Cost, Goal, Grounded, HeuristicKind, OpId, Outcome, PairReachability, Plan, SearchOptions,
+    State,
 };
 use serde::{Deserialize, Serialize};
 use std::time::Duration;
@@ -211,16 +212,22 @@ pub fn relaxed_unsolvable(grounded: &Grounded, state: &State, goal: &Goal) -> bo
     !goal.holds(state) && grounded.search(state, goal, &probe).outcome == Outcome::Unsolvable
 }
 
-/// The operators of `grounded` that are not `help-*` actions (those [`help_calls`] counts);
-/// `None` when it has no help action, so that leaving them out would change nothing.
+/// Whether operator `op` of `grounded` is a `help-*` action: another robot's costly help.
+pub fn is_help(grounded: &Grounded, op: OpId) -> bool {
+    grounded.task().operators[op as usize].name.starts_with("(help-")
+}
+
+/// The operators of `grounded` that are not help actions ([`is_help`]); `None` when it has
+/// none, so that leaving them out would change nothing.
 pub fn operators_without_help(grounded: &Grounded) -> Option<Vec<bool>> {
-    let keep: Vec<bool> = grounded.task().operators.iter().map(|o| !o.name.starts_with("(help-")).collect();
+    let ops = 0..grounded.task().operators.len() as OpId;
+    let keep: Vec<bool> = ops.map(|o| !is_help(grounded, o)).collect();
     keep.contains(&false).then_some(keep)
 }
 
-/// How many `help-*` actions `plan` calls.
+/// How many help actions ([`is_help`]) `plan` calls.
 pub fn help_calls(grounded: &Grounded, plan: &Plan) -> usize {
-    plan.names(grounded.task()).iter().filter(|n| n.starts_with("(help-")).count()
+    plan.ops.iter().filter(|&&o| is_help(grounded, o)).count()
 }
 
 /// The tasks of `tasked` robots that have no plan from the world's initial state (with
