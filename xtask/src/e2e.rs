@@ -15,7 +15,7 @@ use std::time::{Duration, Instant};
 
 const STEP_TIMEOUT: Duration = Duration::from_secs(180);
 
-struct Driver(Child);
+pub(crate) struct Driver(Child);
 
 impl Drop for Driver {
     fn drop(&mut self) {
@@ -29,13 +29,13 @@ fn free_port() -> Result<u16, String> {
     Ok(l.local_addr().map_err(|e| e.to_string())?.port())
 }
 
-fn which(name: &str) -> Option<String> {
+pub(crate) fn which(name: &str) -> Option<String> {
     let out = Command::new("sh").arg("-c").arg(format!("command -v {name}")).output().ok()?;
     let p = String::from_utf8_lossy(&out.stdout).trim().to_string();
     (!p.is_empty()).then_some(p)
 }
 
-fn start_driver() -> Result<(Driver, u16), String> {
+pub(crate) fn start_driver() -> Result<(Driver, u16), String> {
     let exe = which("chromedriver").ok_or("chromedriver is not installed: run `bash .ci/install.sh`")?;
     let port = free_port()?;
     let child = Command::new(exe)
@@ -61,7 +61,7 @@ const READY: &str = "const m = document.querySelector('.courtesy'); const t = do
     return !!m && !!t && m.dataset.busy === 'false' && t.value === decodeURIComponent(location.hash.slice(1));";
 pub(crate) const SET_VALUE: &str = "const e = document.querySelector(arguments[0]); if (!e) return false; \
     e.value = arguments[1]; e.dispatchEvent(new Event('change', { bubbles: true })); return true;";
-const TIMES: &str = "const steps = p => [...document.querySelectorAll(`.policy[data-policy=${p}] li.step`)] \
+pub(crate) const TIMES: &str = "const steps = p => [...document.querySelectorAll(`.policy[data-policy=${p}] li.step`)] \
     .sort((a, b) => a.dataset.step - b.dataset.step); \
     return { courteous: steps('courteous').map(l => Number(l.dataset.ms)), step: steps('courteous').map(l => Number(l.dataset.stepMs)) };";
 const COSTS: &str = "return [...document.querySelectorAll('.policy')].map(p => ({ policy: p.dataset.policy, \
@@ -163,7 +163,7 @@ pub(crate) fn check(cond: bool, what: impl Into<String>) -> Result<(), String> {
 }
 
 /// Waits for the page to be idle with `n` steps shown; returns (step ms, courteous ms) shown.
-fn wait_steps(b: &Browser, n: u64) -> Result<(f64, f64), String> {
+pub(crate) fn wait_steps(b: &Browser, n: u64) -> Result<(f64, f64), String> {
     let script = format!("return (() => {{ {READY} }})() && Number(document.querySelector('.courtesy').dataset.steps) === {n};");
     b.wait_for(&format!("{n} steps"), &script, STEP_TIMEOUT).map_err(|e| {
         let notice = text(b, "#notice").unwrap_or_default();
@@ -186,7 +186,7 @@ fn wait_link(b: &Browser, what: &str, condition: &str) -> Result<(), String> {
     b.wait_for(what, &script, STEP_TIMEOUT).map(|_| ())
 }
 
-fn wait_ready(b: &Browser) -> Result<(), String> {
+pub(crate) fn wait_ready(b: &Browser) -> Result<(), String> {
     b.wait_for("the page to be idle", READY, STEP_TIMEOUT).map(|_| ())
 }
 
@@ -243,11 +243,11 @@ fn costs_of(v: &Value) -> Vec<Vec<f64>> {
 }
 
 /// The median of `v` (one definition for every report: the core's).
-fn median(v: &[f64]) -> f64 {
+pub(crate) fn median(v: &[f64]) -> f64 {
     courtesy_core::run::statistics::median(v.to_vec())
 }
 
-fn max(v: &[f64]) -> f64 {
+pub(crate) fn max(v: &[f64]) -> f64 {
     v.iter().copied().fold(f64::NAN, f64::max)
 }
 
@@ -294,11 +294,16 @@ pub(crate) fn save(shots: &Path, name: &str, png: Vec<u8>) -> Result<(), String>
     Ok(())
 }
 
+/// The machine's Chromium.
+pub(crate) fn chromium() -> Result<String, String> {
+    which("chromium")
+        .or_else(|| which("chromium-browser"))
+        .ok_or_else(|| "chromium is not installed: run `bash .ci/install.sh`".to_string())
+}
+
 /// Runs the scenario; prints and saves the report.
 pub fn run(cli: &Cli, dist: &Path, shots: &Path) -> Result<(), String> {
-    let chromium = which("chromium")
-        .or_else(|| which("chromium-browser"))
-        .ok_or("chromium is not installed: run `bash .ci/install.sh`")?;
+    let chromium = chromium()?;
     // The CLI first, so that its build does not count against the page's timings.
     eprintln!("e2e: building the CLI");
     cli_costs(cli, "w=restaurant&s=1&r=cook")?;
@@ -321,7 +326,7 @@ pub fn run(cli: &Cli, dist: &Path, shots: &Path) -> Result<(), String> {
 }
 
 /// The page's timing marks, in the order of [`MARKS`], with what each says.
-const MARKS: [(&str, &str); 4] = [
+pub(crate) const MARKS: [(&str, &str); 4] = [
     ("courtesy-wasm", "its module loaded"),
     ("courtesy-rendered", "itself drawn"),
     ("courtesy-interactive", "itself interactive"),
@@ -329,7 +334,7 @@ const MARKS: [(&str, &str); 4] = [
 ];
 
 /// When the page set each of [`MARKS`], in ms; an error names a mark it never set.
-fn marks(b: &Browser) -> Result<[f64; 4], String> {
+pub(crate) fn marks(b: &Browser) -> Result<[f64; 4], String> {
     let names: Vec<&str> = MARKS.iter().map(|(name, _)| *name).collect();
     let v = b.eval(
         "return arguments[0].map(n => { const m = performance.getEntriesByName(n)[0]; return m ? m.startTime : null; });",

@@ -7,12 +7,15 @@
 //!   a real page load: edits the kitchen, steps tasks, checks the costs shown against the CLI's
 //!   for the same scenario (`--cli PATH`: with this `courtesy` binary instead of `cargo run`),
 //!   and measures time to interactive and step times.
+//! - `loads DIR [DIR ...] [--rounds N] [--steps N] [--out FILE]`: the page's load timings from fresh
+//!   browsers, built sites side by side (see [`loads`]).
 //!
 //! `std`, `serde_json` and `clap`: the machine's Chromium, ChromeDriver and wasm-bindgen do the rest.
 
 mod dist;
 mod e2e;
 mod e2e_playground;
+mod loads;
 mod serve;
 mod webdriver;
 
@@ -58,9 +61,34 @@ enum Task {
         #[arg(long)]
         no_build: bool,
     },
+    /// Load built sites (`cargo xtask dist` outputs) in fresh headless browsers, alternating,
+    /// and print each one's load timings: medians, ranges and ratios to the first.
+    Loads {
+        /// The built sites, e.g. `dist` and a copy of an earlier build.
+        #[arg(required = true)]
+        sites: Vec<PathBuf>,
+        /// How many times each site is loaded.
+        #[arg(long, default_value_t = 10)]
+        rounds: usize,
+        /// After each load, run this many random steps of the default restaurant and time
+        /// their courteous planning.
+        #[arg(long, default_value_t = 0)]
+        steps: usize,
+        /// Also write every load's marks here, as JSON.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
 }
 
 fn run(task: Task) -> Result<(), String> {
+    if let Task::Loads { sites, rounds, steps, out } = &task {
+        let report = loads::run(sites, *rounds, *steps)?;
+        if let Some(out) = out {
+            let text = serde_json::to_string_pretty(&report).expect("json") + "\n";
+            std::fs::write(out, text).map_err(|e| format!("{}: {e}", out.display()))?;
+        }
+        return Ok(());
+    }
     let no_build = matches!(task, Task::Serve { no_build: true, .. } | Task::E2e { no_build: true, .. });
     let root = root();
     let dist = root.join("dist");
@@ -70,7 +98,7 @@ fn run(task: Task) -> Result<(), String> {
         return Err(format!("{} has no build: run `cargo xtask dist` first", dist.display()));
     }
     match task {
-        Task::Dist => Ok(()),
+        Task::Dist | Task::Loads { .. } => Ok(()),
         Task::Serve { port, .. } => serve::serve_forever(&dist, port),
         Task::E2e { screenshots, cli, .. } => {
             let shots = screenshots.unwrap_or_else(|| root.join("target/e2e"));
