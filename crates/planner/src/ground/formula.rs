@@ -89,7 +89,7 @@ pub(crate) fn ground(
     match c {
         LCond::Bool(b) => GFormula::Const(*b == positive),
         LCond::Atom(_) if !budget.literal() => GFormula::Const(false),
-        LCond::Atom(a) => match o.lookup(&key(a, binding)) {
+        LCond::Atom(a) => match with_key(a, binding, |k| o.lookup(k)) {
             Ok(f) => GFormula::Lit(f, positive),
             Err(v) => GFormula::Const(v == positive),
         },

@@ -312,3 +312,38 @@ pub fn value(t: LTerm, binding: &[ObjId]) -> ObjId {
 pub fn key(a: &LAtom, binding: &[ObjId]) -> AtomKey {
     std::iter::once(a.pred).chain(a.args.iter().map(|&t| value(t, binding))).collect()
 }
+
+/// `f` of the key of an atom under a binding, the key kept on the stack when the atom has
+/// fewer than 8 arguments: grounding looks up an atom per literal of every instance, and
+/// allocating each key for a lookup was a tenth of grounding's time.
+#[inline]
+pub fn with_key<R>(a: &LAtom, binding: &[ObjId], f: impl FnOnce(&[u32]) -> R) -> R {
+    let mut buf = [0u32; 8];
+    if a.args.len() >= buf.len() {
+        return f(&key(a, binding));
+    }
+    buf[0] = a.pred;
+    for (slot, &t) in buf[1..].iter_mut().zip(&a.args) {
+        *slot = value(t, binding);
+    }
+    f(&buf[..=a.args.len()])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_atom_has_the_same_key_on_the_stack_as_allocated_whatever_its_arity() {
+        let binding: Vec<ObjId> = (100..120).collect();
+        for arity in [0, 1, 3, 7, 8, 12] {
+            let args = (0..arity)
+                .map(|i| if i % 2 == 0 { LTerm::Var(i) } else { LTerm::Obj(u32::from(i) + 50) })
+                .collect();
+            let atom = LAtom { pred: 4, args };
+            let allocated = key(&atom, &binding);
+            assert_eq!(with_key(&atom, &binding, |k| k.to_vec()), allocated.to_vec(), "arity {arity}");
+            assert_eq!(allocated.len(), arity as usize + 1);
+        }
+    }
+}

@@ -104,7 +104,11 @@ struct EffectLiteral {
 }
 
 fn op_name(u: &Universe, action: &str, params: &[ObjId]) -> String {
-    let mut s = format!("({action}");
+    let mut s = String::with_capacity(
+        2 + action.len() + params.iter().map(|&o| 1 + u.objects[o as usize].len()).sum::<usize>(),
+    );
+    s.push('(');
+    s.push_str(action);
     for &o in params {
         s.push(' ');
         s.push_str(&u.objects[o as usize]);
@@ -132,7 +136,7 @@ impl EffectGrounder<'_> {
                 let add = matches!(e, LEffect::Add(_));
                 // Deleting an atom that is never true does nothing; an unreached add sits behind
                 // a condition that is never true.
-                if let Some(fact) = self.facts.lookup_key(&key(a, binding)) {
+                if let Some(fact) = with_key(a, binding, |k| self.facts.lookup_key(k)) {
                     self.out.push(EffectLiteral { condition: cond.clone(), fact, add });
                 }
             }

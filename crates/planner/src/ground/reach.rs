@@ -142,6 +142,22 @@ fn core(c: &LCond, atoms: &mut Vec<LAtom>, eqs: &mut Vec<(LTerm, LTerm, bool)>) 
     }
 }
 
+/// Whether the atoms and (in)equalities that [`core`] takes from `c` all hold under `binding`,
+/// `has` saying which atoms can be true: [`core`]'s check without collecting (and cloning) them
+/// for every binding of a quantified effect.
+fn core_holds(c: &LCond, binding: &[ObjId], has: &dyn Fn(&[u32]) -> bool) -> bool {
+    match c {
+        LCond::And(cs) => cs.iter().all(|c| core_holds(c, binding, has)),
+        LCond::Atom(a) => with_key(a, binding, has),
+        LCond::Eq(a, b) => value(*a, binding) == value(*b, binding),
+        LCond::Not(inner) => match inner.as_ref() {
+            LCond::Eq(a, b) => value(*a, binding) != value(*b, binding),
+            _ => true,
+        },
+        _ => true,
+    }
+}
+
 fn only_params(terms: &[LTerm], n: usize) -> bool {
     terms.iter().all(|t| !matches!(t, LTerm::Var(v) if *v as usize >= n))
 }
@@ -295,7 +311,7 @@ impl Join<'_> {
 fn reachable_adds(
     e: &LEffect,
     binding: &mut Vec<ObjId>,
-    has: &dyn Fn(&AtomKey) -> bool,
+    has: &dyn Fn(&[u32]) -> bool,
     out: &mut Vec<AtomKey>,
     budget: &Budget,
 ) {
@@ -305,11 +321,7 @@ fn reachable_adds(
         LEffect::Add(a) => out.push(key(a, binding)),
         LEffect::Del(_) | LEffect::Cost(_) => {}
         LEffect::When(c, e) => {
-            let (mut atoms, mut eqs) = (Vec::new(), Vec::new());
-            core(c, &mut atoms, &mut eqs);
-            let ok = atoms.iter().all(|a| has(&key(a, binding)))
-                && eqs.iter().all(|&(a, b, eq)| (value(a, binding) == value(b, binding)) == eq);
-            if ok {
+            if core_holds(c, binding, has) {
                 reachable_adds(e, binding, has, out, budget);
             }
         }
@@ -389,7 +401,7 @@ pub(crate) fn reach(u: &Universe, actions: &[LAction], budget: &Budget) -> Resul
                 }
             }
             let from = if conditional[ai] { 0 } else { old };
-            let has = |k: &AtomKey| statics.contains(k) || fluents.contains(k);
+            let has = |k: &[u32]| statics.contains(k) || fluents.contains(k);
             let mut adds = Vec::new();
             for i in from..per_action[ai].len() {
                 if !budget.tick() {
