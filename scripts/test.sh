@@ -39,6 +39,8 @@ bash models/train/smoke.sh target/debug/courtesy
 # again with other features).
 phase "the web app end to end in Chromium (cargo xtask e2e)"
 cargo xtask e2e --cli target/debug/courtesy
+# The load-timing comparison of docs/web.md on the site just built: one fresh load, three steps.
+cargo xtask loads dist --rounds 1 --steps 3
 
 # Sharded runs on the engines labs use: a Slurm array job on a one-node cluster started here,
 # and a Downward Lab experiment with lab's local environment; each checks the merged report.
