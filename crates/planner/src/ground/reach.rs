@@ -432,3 +432,42 @@ pub(crate) fn reach(u: &Universe, actions: &[LAction], budget: &Budget) -> Resul
     }
     Ok(Reachable { fluents: fluents.into_keys(), order: instances, per_action })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// [`core`]'s atoms and (in)equalities, collected and then checked as reachability did
+    /// before [`core_holds`].
+    fn collected_core_holds(c: &LCond, binding: &[ObjId], has: &dyn Fn(&[u32]) -> bool) -> bool {
+        let (mut atoms, mut eqs) = (Vec::new(), Vec::new());
+        core(c, &mut atoms, &mut eqs);
+        atoms.iter().all(|a| has(&key(a, binding)))
+            && eqs.iter().all(|&(a, b, eq)| (value(a, binding) == value(b, binding)) == eq)
+    }
+
+    #[test]
+    fn a_core_holds_checked_in_place_as_when_collected() {
+        let atom = |pred, args: Vec<LTerm>| LCond::Atom(LAtom { pred, args });
+        let (x, y) = (LTerm::Var(0), LTerm::Var(1));
+        let condition = LCond::And(vec![
+            atom(1, vec![x, LTerm::Obj(7)]),
+            LCond::Not(Box::new(LCond::Eq(x, y))),
+            LCond::Or(vec![atom(2, vec![y]), LCond::Bool(false)]),
+            LCond::And(vec![atom(3, vec![y, x]), LCond::Eq(y, LTerm::Obj(4))]),
+            LCond::Not(Box::new(atom(5, vec![x]))),
+        ]);
+        // Atoms that can be true: (1 o 7) for every o, (3 4 o) for o = 1, 2.
+        let has = |k: &[u32]| matches!(k, [1, _, 7] | [3, 4, 1] | [3, 4, 2]);
+        let mut seen = [0; 2];
+        for bx in 0..6 {
+            for by in 0..6 {
+                let binding = [bx, by];
+                let holds = core_holds(&condition, &binding, &has);
+                assert_eq!(holds, collected_core_holds(&condition, &binding, &has), "binding {binding:?}");
+                seen[usize::from(holds)] += 1;
+            }
+        }
+        assert!(seen[0] > 0 && seen[1] > 0, "both outcomes met: {seen:?}");
+    }
+}
