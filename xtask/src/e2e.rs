@@ -29,7 +29,7 @@ fn free_port() -> Result<u16, String> {
     Ok(l.local_addr().map_err(|e| e.to_string())?.port())
 }
 
-pub(crate) fn which(name: &str) -> Option<String> {
+fn which(name: &str) -> Option<String> {
     let out = Command::new("sh").arg("-c").arg(format!("command -v {name}")).output().ok()?;
     let p = String::from_utf8_lossy(&out.stdout).trim().to_string();
     (!p.is_empty()).then_some(p)
