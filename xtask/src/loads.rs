@@ -111,3 +111,17 @@ fn summary(site: &Path, runs: &[Load]) -> Value {
         .collect();
     json!({ "site": site.display().to_string(), "loads": runs, "summary": per_figure })
 }
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn a_folder_that_is_not_a_built_site_is_named_before_any_browser_starts() {
+        let dir = std::env::temp_dir().join(format!("courtesy-loads-test-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let err = super::run(std::slice::from_ref(&dir), 1, 0).unwrap_err();
+        assert!(err.starts_with(&dir.display().to_string()) && err.contains("not a built site"), "{err}");
+        let err = super::run(&[], 1, 0).unwrap_err();
+        assert!(err.contains("at least one built site"), "{err}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
