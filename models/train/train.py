@@ -12,7 +12,9 @@ The model: four GIN layers h' = W((1 + eps) h + A h) + b of widths 256, 128, 32,
 by batch norm over the real nodes and a leaky ReLU; mean- and sum-pooling concatenated; a linear
 head. Dense and padded: inputs x [B, N, F], adj [B, N, N], mask [B, N] (1 for real nodes); the
 output [B] is V_ap in seconds. The dense form exports to ONNX without scatter operations, whose
-duplicate-index semantics differ between runtimes.
+duplicate-index semantics differ between runtimes. It is exported in an inference form (`Inference`: the batch norms
+folded into the weights, narrowing layers multiplying by their weights before the adjacency),
+the same function up to rounding; `reexport.py` converts models exported before it.
 
 Split by world seed (no test world is seen in training): seed % 10 == 0 test, == 1 validation,
 the rest training. L1 loss, Adam, early stopping on the validation loss, seeded; one thread
@@ -140,6 +142,94 @@ class Estimator(torch.nn.Module):
         total = h.sum(dim=1)
         mean = total / mask.sum(dim=1, keepdim=True).clamp(min=1.0)
         return self.head(torch.cat([mean, total], dim=1)).squeeze(-1) * self.scale
+
+
+class Inference(torch.nn.Module):
+    """A trained `Estimator`'s arithmetic in the form that is exported, for tract to run fast.
+
+    The same function, up to rounding: each batch norm (an affine map at inference) is folded
+    into the linear map before it, and a layer that narrows multiplies by its weights before
+    the adjacency, ((1 + eps) h + A h) W = (1 + eps) hW + A (hW), so the N x N product runs on
+    the narrower width. The weights are plain tensors: `of(estimator)` computes them from a
+    trained model, `from_onnx` reads them back from an exported one of either form.
+    """
+
+    def __init__(self, layers, head_weight, head_bias, scale):
+        super().__init__()
+        # Per layer: (1 + eps), then each linear map (weight [in, out], bias [out]) of its MLP
+        # with the norm folded into the last.
+        self.plan = []
+        for i, (one_plus_eps, linears) in enumerate(layers):
+            self.register_buffer(f"e{i}", torch.as_tensor(one_plus_eps, dtype=torch.float32).reshape(1))
+            for j, (w, b) in enumerate(linears):
+                self.register_buffer(f"w{i}_{j}", torch.as_tensor(w, dtype=torch.float32))
+                self.register_buffer(f"b{i}_{j}", torch.as_tensor(b, dtype=torch.float32))
+            self.plan.append(len(linears))
+        self.register_buffer("head_weight", torch.as_tensor(head_weight, dtype=torch.float32))
+        self.register_buffer("head_bias", torch.as_tensor(head_bias, dtype=torch.float32))
+        self.register_buffer("scale", torch.as_tensor(scale, dtype=torch.float32))
+
+    @staticmethod
+    def of(model):
+        """The inference form of a trained `Estimator` (in eval mode)."""
+        layers = []
+        with torch.no_grad():
+            for layer in model.layers:
+                linears = [layer.mlp] if isinstance(layer.mlp, torch.nn.Linear) else [layer.mlp[0], layer.mlp[2]]
+                norm = layer.norm
+                # As MaskedBatchNorm computes it: (h - mean) / sqrt(var + eps) * weight + bias.
+                s = norm.weight / torch.sqrt(norm.running_var + norm.eps)
+                folded = [(l.weight.T.clone(), l.bias.clone()) for l in linears]
+                w, b = folded[-1]
+                folded[-1] = (w * s, (b - norm.running_mean) * s + norm.bias)
+                layers.append((1 + layer.eps, folded))
+            return Inference(layers, model.head.weight.clone(), model.head.bias.clone(), model.scale.clone())
+
+    def forward(self, x, adj, mask):
+        m = mask.unsqueeze(-1)
+        h = x
+        for i, count in enumerate(self.plan):
+            e = getattr(self, f"e{i}")
+            w, b = getattr(self, f"w{i}_0"), getattr(self, f"b{i}_0")
+            if w.shape[0] > w.shape[1]:
+                z = rows(h, w)
+                z = e * z + torch.bmm(adj, z) + b
+            else:
+                z = rows(e * h + torch.bmm(adj, h), w) + b
+            for j in range(1, count):
+                z = rows(torch.nn.functional.leaky_relu(z, 0.1), getattr(self, f"w{i}_{j}")) + getattr(self, f"b{i}_{j}")
+            h = torch.nn.functional.leaky_relu(z, 0.1) * m
+        total = h.sum(dim=1)
+        mean = total / mask.sum(dim=1, keepdim=True).clamp(min=1.0)
+        return (torch.cat([mean, total], dim=1) @ self.head_weight.T + self.head_bias).squeeze(-1) * self.scale
+
+
+def metadata(world, robot):
+    """What travels inside a model file: the schema version, the world and the robot."""
+    return {"courtesy_schema_version": str(SCHEMA["version"]), "courtesy_world": world,
+            "courtesy_robot": robot, "courtesy_features": str(len(SCHEMA["features"]))}
+
+
+def rows(h, w):
+    """h [B, N, in] times w [in, out] as one product of B x N rows (one matrix product for the
+    whole batch, rather than one per graph)."""
+    b, n, _ = h.shape
+    return (h.reshape(b * n, w.shape[0]) @ w).reshape(b, n, w.shape[1])
+
+
+def export(model, x, adj, mask, path, metadata):
+    """Writes `model` (an `Inference`) to `path` as ONNX with dynamic batch and node counts, and
+    `metadata` in the file, so that a model made for another world, robot or schema is refused
+    on load."""
+    torch.onnx.export(
+        model, (x, adj, mask), str(path), dynamo=True, external_data=False,
+        input_names=["x", "adj", "mask"], output_names=["value"],
+        dynamic_shapes={"x": {0: "batch", 1: "nodes"}, "adj": {0: "batch", 1: "nodes", 2: "nodes"},
+                        "mask": {0: "batch", 1: "nodes"}})
+    proto = onnx.load(str(path))
+    for k, v in metadata.items():
+        proto.metadata_props.add(key=k, value=v)
+    onnx.save(proto, str(path))
 
 
 def evaluate(model, graphs, labels, size=256):
@@ -317,17 +407,7 @@ def train_robot(world, robot, args):
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     x, adj, mask = batch(sg[:3] if len(sg) else vg[:3])
-    torch.onnx.export(
-        model, (x, adj, mask), str(out / f"{robot}.onnx"), dynamo=True, external_data=False,
-        input_names=["x", "adj", "mask"], output_names=["value"],
-        dynamic_shapes={"x": {0: "batch", 1: "nodes"}, "adj": {0: "batch", 1: "nodes", 2: "nodes"},
-                        "mask": {0: "batch", 1: "nodes"}})
-    # The schema version and the robot travel inside the model, so a mismatch is refused on load.
-    proto = onnx.load(str(out / f"{robot}.onnx"))
-    for k, v in {"courtesy_schema_version": str(SCHEMA["version"]), "courtesy_world": world,
-                 "courtesy_robot": robot, "courtesy_features": str(len(SCHEMA["features"]))}.items():
-        proto.metadata_props.add(key=k, value=v)
-    onnx.save(proto, str(out / f"{robot}.onnx"))
+    export(Inference.of(model), x, adj, mask, out / f"{robot}.onnx", metadata(world, robot))
     # Parity fixtures: two graphs of different sizes padded together, and PyTorch's outputs.
     fixture = sorted(sg if len(sg) else vg, key=lambda g: g[0].shape[0])
     fixture = [fixture[0], fixture[-1]]
