@@ -211,7 +211,9 @@ pub struct SamplingReport {
     #[serde(default)]
     pub screened_in: u32,
     /// Proxies not planned because every plan for them calls more help than the base plan
-    /// ([`HelpProof`]): planned, they would have been rejected.
+    /// ([`HelpProof`]): planned, they would have been rejected. With `--imagine` they are
+    /// refused before they are imagined, so the screen's best are all proposals that could be
+    /// candidates.
     #[serde(default)]
     pub needs_help: u32,
 }

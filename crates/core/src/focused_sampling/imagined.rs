@@ -49,7 +49,9 @@ const JOINT_PLACEMENTS: usize = 2;
 
 /// Focused sampling screened on imagined states: the base plan first, then the planned,
 /// accepted, distinct proposals in the order the screen ranked them. The same checks as
-/// [`super::focused_sampling`] keep or reject each; a proposal whose edit is illegal is skipped.
+/// [`super::focused_sampling`] keep or reject each; a proposal whose edit is illegal is skipped,
+/// and one proven to need more help than the base plan calls ([`HelpProof`]) is refused before
+/// it is imagined: its plan would be rejected, so it must not take one of the planned places.
 pub fn imagined_sampling(
     world: &World,
     grounded: &Grounded,
@@ -66,10 +68,15 @@ pub fn imagined_sampling(
     let mut seen: HashSet<State> = HashSet::from([base_end.clone()]);
     let mut report = SamplingReport::default();
     let acting = acting_robot(world, grounded, start);
+    let help = HelpProof::new(grounded, start, Some(base));
     let mut imagined: Vec<(State, Proxy, Goal)> = Vec::new();
     for proxy in wide_proposals(world, grounded, start, base, &base_end).into_iter().take(wide.pool) {
         report.proposed += 1;
         let Some(proxy_goal) = proxy_goal(goal, &proxy, &base_end) else { continue };
+        if help.needs_more_help(&proxy_goal) {
+            report.needs_help += 1;
+            continue;
+        }
         let Ok(end) = imagine(world, grounded, &base_end, &proxy, acting) else { continue };
         if !proxy_goal.holds(&end) || !seen.insert(end.clone()) {
             continue;
@@ -87,16 +94,10 @@ pub fn imagined_sampling(
     order.truncate(wide.plan_best);
     let mut out = vec![first];
     seen = HashSet::from([base_end]);
-    let help = HelpProof::new(grounded, start, Some(base));
-    let planned: Vec<(&(State, Proxy, Goal), bool)> =
-        order.iter().map(|&i| (&imagined[i], help.needs_more_help(&imagined[i].2))).collect();
-    let searched = searched_at_once(options, grounded, start, &planned, |((_, _, g), needs_help)| {
-        (!needs_help).then_some(g)
-    });
-    for (((_, proxy, _), needs_help), search) in planned.into_iter().zip(searched) {
-        let Some(search) = search else { break };
-        report.needs_help += u32::from(needs_help);
-        let Some(search) = search else { continue };
+    let planned: Vec<&(State, Proxy, Goal)> = order.iter().map(|&i| &imagined[i]).collect();
+    let searched = searched_at_once(options, grounded, start, &planned, |(_, _, g)| Some(g));
+    for ((_, proxy, _), search) in planned.into_iter().zip(searched) {
+        let Some(Some(search)) = search else { break };
         let Some(plan) = report.count(search) else { continue };
         let end = plan.end_state(task, start);
         let Some(help) = within_bounds(grounded, goal, base_help, &plan, &end) else { continue };
