@@ -12,9 +12,10 @@ The model: four GIN layers h' = W((1 + eps) h + A h) + b of widths 256, 128, 32,
 by batch norm over the real nodes and a leaky ReLU; mean- and sum-pooling concatenated; a linear
 head. Dense and padded: inputs x [B, N, F], adj [B, N, N], mask [B, N] (1 for real nodes); the
 output [B] is V_ap in seconds. The dense form exports to ONNX without scatter operations, whose
-duplicate-index semantics differ between runtimes. It is exported in an inference form (`Inference`: the batch norms
-folded into the weights, narrowing layers multiplying by their weights before the adjacency),
-the same function up to rounding; `reexport.py` converts models exported before it.
+duplicate-index semantics differ between runtimes. It is exported in an inference form
+(`Inference`: the batch norms folded into the weights, narrowing layers multiplying by their
+weights before the adjacency), the same function up to rounding; `reexport.py` converts models
+exported before it.
 
 Split by world seed (no test world is seen in training): seed % 10 == 0 test, == 1 validation,
 the rest training. L1 loss, Adam, early stopping on the validation loss, seeded; one thread
@@ -151,7 +152,7 @@ class Inference(torch.nn.Module):
     into the linear map before it, and a layer that narrows multiplies by its weights before
     the adjacency, ((1 + eps) h + A h) W = (1 + eps) hW + A (hW), so the N x N product runs on
     the narrower width. The weights are plain tensors: `of(estimator)` computes them from a
-    trained model, `from_onnx` reads them back from an exported one of either form.
+    trained model; `reexport.py` reads them from a file exported in the training form.
     """
 
     def __init__(self, layers, head_weight, head_bias, scale):
@@ -217,9 +218,9 @@ def rows(h, w):
     return (h.reshape(b * n, w.shape[0]) @ w).reshape(b, n, w.shape[1])
 
 
-def export(model, x, adj, mask, path, metadata):
+def export(model, x, adj, mask, path, properties):
     """Writes `model` (an `Inference`) to `path` as ONNX with dynamic batch and node counts, and
-    `metadata` in the file, so that a model made for another world, robot or schema is refused
+    `properties` (`metadata(world, robot)`) in the file, so that a model made for another world, robot or schema is refused
     on load."""
     torch.onnx.export(
         model, (x, adj, mask), str(path), dynamo=True, external_data=False,
@@ -227,7 +228,7 @@ def export(model, x, adj, mask, path, metadata):
         dynamic_shapes={"x": {0: "batch", 1: "nodes"}, "adj": {0: "batch", 1: "nodes", 2: "nodes"},
                         "mask": {0: "batch", 1: "nodes"}})
     proto = onnx.load(str(path))
-    for k, v in metadata.items():
+    for k, v in properties.items():
         proto.metadata_props.add(key=k, value=v)
     onnx.save(proto, str(path))
 
