@@ -18,7 +18,6 @@ import sys
 
 import numpy as np
 import onnx
-import onnxruntime
 import torch
 from onnx import numpy_helper
 
@@ -64,10 +63,8 @@ def weights_of_training_form(proto):
 
 
 def outputs(path, x, adj, mask):
-    opts = onnxruntime.SessionOptions()
-    opts.intra_op_num_threads = opts.inter_op_num_threads = 1
-    session = onnxruntime.InferenceSession(str(path), opts, providers=["CPUExecutionProvider"])
-    return session.run(None, {"x": x, "adj": adj, "mask": mask})[0]
+    """onnxruntime's outputs of the model file at `path` for one padded batch."""
+    return train.onnx_session(path).run(None, {"x": x, "adj": adj, "mask": mask})[0]
 
 
 def reexport(path):

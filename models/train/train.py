@@ -220,8 +220,8 @@ def rows(h, w):
 
 def export(model, x, adj, mask, path, properties):
     """Writes `model` (an `Inference`) to `path` as ONNX with dynamic batch and node counts, and
-    `properties` (`metadata(world, robot)`) in the file, so that a model made for another world, robot or schema is refused
-    on load."""
+    `properties` (`metadata(world, robot)`) in the file, so that a model made for another world,
+    robot or schema is refused on load."""
     torch.onnx.export(
         model, (x, adj, mask), str(path), dynamo=True, external_data=False,
         input_names=["x", "adj", "mask"], output_names=["value"],
@@ -302,12 +302,17 @@ def pair_loss(pred, labels, groups):
     return ((pred[a] - pred[b]) - (labels[a] - labels[b])).abs().mean()
 
 
-def onnx_predict(path, graphs, size=64):
-    """What the model file at `path` gives for `graphs` (onnxruntime, one thread)."""
+def onnx_session(path):
+    """An onnxruntime session on the model file at `path`, one thread."""
     import onnxruntime
     opts = onnxruntime.SessionOptions()
     opts.intra_op_num_threads = opts.inter_op_num_threads = 1
-    session = onnxruntime.InferenceSession(str(path), opts)
+    return onnxruntime.InferenceSession(str(path), opts, providers=["CPUExecutionProvider"])
+
+
+def onnx_predict(path, graphs, size=64):
+    """What the model file at `path` gives for `graphs` (onnxruntime, one thread)."""
+    session = onnx_session(path)
     out = []
     for i in range(0, len(graphs), size):
         x, adj, mask = batch(graphs[i:i + size])
