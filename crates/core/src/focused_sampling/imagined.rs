@@ -273,6 +273,12 @@ mod tests {
             "{report:?}"
         );
         assert_eq!((report.screened_in, report.planned, candidates.len()), (0, 0, 1));
+        // Proposals proven to need more help than the base plan calls are refused before the
+        // screen, so they are counted even though nothing is planned, and never imagined.
+        assert!(
+            report.needs_help > 0 && report.imagined + report.needs_help <= report.proposed,
+            "{report:?}"
+        );
         // A future that likes only ends with something newly at the sink: those are screened
         // in, the best few planned, and each candidate kept leaves something at the sink.
         let at_sink: Vec<_> =
