@@ -280,11 +280,14 @@ const BUCKET_COST_LIMIT: Cost = 1000;
 /// The exploration's priority queue. Keys only grow during one exploration (a unary operator
 /// fires at no less than the cost of the fact that fired it), which a bucket queue needs.
 enum Queue {
-    /// `top` is the highest bucket pushed to since the last clear: clearing touches only the
-    /// buckets from `current` to it (those below `current` were popped empty), not every bucket
-    /// an earlier exploration grew.
+    /// `top` is the highest bucket pushed to since the last clear, where `pop`'s scan ends;
+    /// `filled` lists the buckets that were empty when pushed to, so that clearing touches only
+    /// those: an exploration that stops at the goal's cost leaves a few facts in buckets up to a
+    /// help action's cost above it, and clearing every bucket between took 6% of the
+    /// exploration's time.
     Buckets {
         buckets: Vec<Vec<FactId>>,
+        filled: Vec<usize>,
         current: usize,
         top: usize,
     },
@@ -294,10 +297,8 @@ enum Queue {
 impl Queue {
     fn clear(&mut self) {
         match self {
-            Queue::Buckets { buckets, current, top } => {
-                if let Some(live) = buckets.get_mut(*current..=*top) {
-                    live.iter_mut().for_each(Vec::clear);
-                }
+            Queue::Buckets { buckets, filled, current, top } => {
+                filled.drain(..).for_each(|c| buckets[c].clear());
                 *current = 0;
                 *top = 0;
             }
@@ -308,12 +309,16 @@ impl Queue {
     #[inline]
     fn push(&mut self, cost: Cost, f: FactId) {
         match self {
-            Queue::Buckets { buckets, top, .. } => {
+            Queue::Buckets { buckets, filled, top, .. } => {
                 let c = cost as usize;
                 if c >= buckets.len() {
                     buckets.resize_with(c + 1, Vec::new);
                 }
-                buckets[c].push(f);
+                let bucket = &mut buckets[c];
+                if bucket.is_empty() {
+                    filled.push(c);
+                }
+                bucket.push(f);
                 *top = (*top).max(c);
             }
             Queue::Heap(h) => h.push(Reverse((cost, f))),
@@ -323,7 +328,7 @@ impl Queue {
     #[inline]
     fn pop(&mut self) -> Option<(Cost, FactId)> {
         match self {
-            Queue::Buckets { buckets, current, top } => {
+            Queue::Buckets { buckets, current, top, .. } => {
                 while *current <= *top && *current < buckets.len() {
                     if let Some(f) = buckets[*current].pop() {
                         return Some((*current as Cost, f));
@@ -431,7 +436,7 @@ impl<'t> RelaxedExploration<'t> {
             reached_by: vec![u32::MAX; size],
             pending: vec![Pending::default(); relaxed.op.len()],
             queue: if relaxed.max_cost <= BUCKET_COST_LIMIT {
-                Queue::Buckets { buckets: Vec::new(), current: 0, top: 0 }
+                Queue::Buckets { buckets: Vec::new(), filled: Vec::new(), current: 0, top: 0 }
             } else {
                 Queue::Heap(BinaryHeap::new())
             },
@@ -484,14 +489,10 @@ impl<'t> RelaxedExploration<'t> {
         // compiler reload every other vector's pointer and length on each watcher visited.
         let (fact_cost, reached_by, pending) =
             (fact_cost.as_mut_slice(), reached_by.as_mut_slice(), pending.as_mut_slice());
-        fact_cost.fill(INFINITE);
         reached_by.fill(u32::MAX);
         queue.clear();
         let n = r.num_facts;
-        for f in 0..n {
-            let relaxed_fact = if state.has(f as FactId) { f } else { n + f };
-            fact_cost[relaxed_fact] = 0;
-        }
+        start_costs(fact_cost, state, n);
         for (left, alt) in unsettled.iter_mut().zip(goal_facts.iter()) {
             *left = alt.len() as u32;
         }
@@ -632,6 +633,25 @@ impl Start {
     }
 }
 
+/// Each literal's cost at the start of an exploration: 0 for the literals that hold in `state`
+/// (fact `f` or its complement `n + f`), [`INFINITE`] for the others, in one pass over the
+/// state's words with no branch on the facts: filling every cost and then zeroing the literals
+/// that hold, a branch per fact that the processor cannot predict, took 7% of the exploration's
+/// time.
+fn start_costs(fact_cost: &mut [Cost], state: &State, n: usize) {
+    const _: () = assert!(INFINITE == Cost::MAX, "a fact's bit minus one must be its start cost");
+    assert!(state.words().len() * 64 >= n, "a state of another task");
+    let (facts, complements) = fact_cost.split_at_mut(n);
+    let chunks = facts.chunks_mut(64).zip(complements.chunks_mut(64));
+    for ((facts, complements), &word) in chunks.zip(state.words()) {
+        for (b, (fact, complement)) in facts.iter_mut().zip(complements).enumerate() {
+            let holds = word >> b & 1;
+            *fact = holds.wrapping_sub(1);
+            *complement = holds.wrapping_neg();
+        }
+    }
+}
+
 /// Unary operator `u` fires at `cost`: each of its adds that this reaches more cheaply than
 /// before gets that cost and `u` as its best supporter.
 #[inline]
@@ -673,5 +693,56 @@ impl Heuristic for RelaxedExploration<'_> {
         }
         self.explore(state);
         self.best_alternative().map(|(_, v)| v)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_start_costs_are_zero_for_the_literals_that_hold_and_infinite_for_the_rest() {
+        // 130 facts: two full words and a partial third, so both ends of a word are crossed.
+        let n = 130;
+        let mut state = State::empty(n);
+        for f in [0, 1, 63, 64, 100, 127, 128, 129] {
+            state.insert(f);
+        }
+        let mut costs = vec![7; 2 * n];
+        start_costs(&mut costs, &state, n);
+        for f in 0..n {
+            let (fact, complement) = (costs[f], costs[n + f]);
+            if state.has(f as FactId) {
+                assert_eq!((fact, complement), (0, INFINITE), "fact {f} holds");
+            } else {
+                assert_eq!((fact, complement), (INFINITE, 0), "fact {f} does not hold");
+            }
+        }
+    }
+
+    #[test]
+    fn a_cleared_bucket_queue_holds_nothing_an_early_stop_left_behind() {
+        let mut queue = Queue::Buckets { buckets: Vec::new(), filled: Vec::new(), current: 0, top: 0 };
+        queue.push(5, 1);
+        queue.push(5, 2);
+        queue.push(900, 3);
+        queue.push(1500, 4);
+        assert_eq!(queue.pop(), Some((5, 2)));
+        // An exploration that stops here leaves facts at 5, 900 and 1500; the next one's scan
+        // passes their buckets.
+        queue.clear();
+        queue.push(2000, 9);
+        assert_eq!(queue.pop(), Some((2000, 9)));
+        assert_eq!(queue.pop(), None);
+        // A bucket emptied by pops and filled again is cleared too.
+        queue.clear();
+        queue.push(3, 5);
+        assert_eq!(queue.pop(), Some((3, 5)));
+        queue.push(3, 6);
+        queue.push(4, 7);
+        queue.clear();
+        queue.push(10, 8);
+        assert_eq!(queue.pop(), Some((10, 8)));
+        assert_eq!(queue.pop(), None);
     }
 }
