@@ -283,8 +283,8 @@ enum Queue {
     /// `top` is the highest bucket pushed to since the last clear, where `pop`'s scan ends;
     /// `filled` lists the buckets that were empty when pushed to, so that clearing touches only
     /// those: an exploration that stops at the goal's cost leaves a few facts in buckets up to a
-    /// help action's cost above it, and clearing every bucket between took 6% of the
-    /// exploration's time.
+    /// help action's cost above it, and clearing every bucket between would cost in proportion
+    /// to the costs skipped, not to the facts pushed.
     Buckets {
         buckets: Vec<Vec<FactId>>,
         filled: Vec<usize>,
@@ -635,9 +635,9 @@ impl Start {
 
 /// Each literal's cost at the start of an exploration: 0 for the literals that hold in `state`
 /// (fact `f` or its complement `n + f`), [`INFINITE`] for the others, in one pass over the
-/// state's words with no branch on the facts: filling every cost and then zeroing the literals
-/// that hold, a branch per fact that the processor cannot predict, took 7% of the exploration's
-/// time.
+/// state's words with no branch on the facts, where filling every cost and then zeroing the
+/// literals that hold wrote each cost twice and branched per fact on whether it holds (fewer
+/// instructions, not measurably less time: docs/results/README.md).
 fn start_costs(fact_cost: &mut [Cost], state: &State, n: usize) {
     const _: () = assert!(INFINITE == Cost::MAX, "a fact's bit minus one must be its start cost");
     assert!(state.words().len() * 64 >= n, "a state of another task");
