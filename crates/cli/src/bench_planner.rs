@@ -96,8 +96,12 @@ fn bench_one(args: &BenchArgs, dir: &Path, inst: &HashMap<String, String>) -> Re
     let ground_ms = start.elapsed().as_secs_f64() * 1e3;
     let options = args.search.options();
     let first = grounded.search(grounded.init(), grounded.goal(), &options);
+    // Each repeat prunes anew, as the first search did, so that it times the same work.
     let repeats: Vec<f64> = (0..args.repeat)
-        .map(|_| grounded.search(grounded.init(), grounded.goal(), &options).stats.search_ms)
+        .map(|_| {
+            grounded.pruning().clear();
+            grounded.search(grounded.init(), grounded.goal(), &options).stats.search_ms
+        })
         .collect();
     let (outcome, cost, valid) = match &first.outcome {
         Outcome::Solved(plan) => {

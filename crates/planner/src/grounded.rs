@@ -3,7 +3,7 @@
 use crate::ground::{self, lifted::AtomKey, GroundError, GroundLimits};
 use crate::heuristic::RelaxedTask;
 use crate::mutex::Mutexes;
-use crate::search::{self, SearchOptions, SearchResult, SuccessorGenerator};
+use crate::search::{self, PruningCache, SearchOptions, SearchResult, SuccessorGenerator};
 use crate::state::State;
 use crate::task::{FactId, Goal, Task};
 use courtesy_pddl::{self as pddl, PddlError, Source};
@@ -34,6 +34,7 @@ pub struct Grounded {
     domain: pddl::Domain,
     problem: pddl::Problem,
     mutexes: OnceLock<Mutexes>,
+    pruning: PruningCache,
 }
 
 impl Grounded {
@@ -83,6 +84,7 @@ impl Grounded {
             domain,
             problem,
             mutexes: OnceLock::new(),
+            pruning: PruningCache::default(),
         })
     }
 
@@ -95,6 +97,11 @@ impl Grounded {
     /// their predicate or an argument; 40–60 ms for the worlds' tasks) and kept.
     pub fn mutexes(&self) -> &Mutexes {
         self.mutexes.get_or_init(|| Mutexes::of(&self.task))
+    }
+
+    /// What its searches have pruned so far, kept for the searches to come.
+    pub fn pruning(&self) -> &PruningCache {
+        &self.pruning
     }
 
     /// The lifted domain it was grounded from.
@@ -142,8 +149,9 @@ impl Grounded {
         ground::ground_goal(&self.universe, &self.fact_of, cond)
     }
 
-    /// Searches from `init` to `goal`.
+    /// Searches from `init` to `goal`. What the search prunes before it starts is kept for the
+    /// searches after it ([`PruningCache`]): the same search either way, without the set-up.
     pub fn search(&self, init: &State, goal: &Goal, options: &SearchOptions) -> SearchResult {
-        search::search(&self.task, &self.relaxed, &self.successors, init, goal, options)
+        search::search(&self.task, &self.relaxed, &self.successors, Some(&self.pruning), init, goal, options)
     }
 }

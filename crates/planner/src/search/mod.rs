@@ -5,9 +5,11 @@ mod astar;
 mod gbfs;
 mod lazy;
 mod open;
+mod pruning;
 mod registry;
 mod successors;
 
+pub use pruning::PruningCache;
 pub use registry::{StateId, StateRegistry};
 pub use successors::SuccessorGenerator;
 
@@ -351,56 +353,32 @@ impl Limits {
     }
 }
 
-/// The successor generator restricted to the operators relaxed-reachable from `init`, when that
-/// leaves out at least a fifth of them or the heuristic wants unit costs (otherwise the shared
-/// one serves), and the heuristic's relaxation restricted further to the reachable operators
-/// that matter to `goal` ([`goal_relevant`](crate::heuristic::goal_relevant)): the same
-/// heuristic values from fewer operators.
-fn relevant_operators(
-    task: &Task,
-    relaxed: &crate::heuristic::RelaxedTask,
-    init: &State,
-    goal: &crate::task::Goal,
-    unit_costs: bool,
-) -> (Option<SuccessorGenerator>, crate::heuristic::RelaxedTask) {
-    let nowhere = crate::task::Goal { alternatives: Vec::new() };
-    let mut exploration =
-        crate::heuristic::RelaxedExploration::new(relaxed, &nowhere, crate::heuristic::Combine::Max);
-    exploration.explore(init);
-    let reachable: Vec<bool> = task
-        .operators
-        .iter()
-        .map(|o| relaxed.literals(&o.pre).iter().all(|&f| exploration.reached(f)))
-        .collect();
-    let kept = reachable.iter().filter(|&&k| k).count();
-    let restricted = kept * 5 <= task.operators.len() * 4 || unit_costs;
-    // The queue the exploration would have used without the relevance restriction.
-    let max_cost = if restricted {
-        crate::heuristic::max_relaxed_cost(task, &reachable, unit_costs)
-    } else {
-        relaxed.max_cost()
-    };
-    let relevant = crate::heuristic::goal_relevant(task, &reachable, goal);
-    let heuristic_task =
-        crate::heuristic::RelaxedTask::restricted(task, &relevant, unit_costs).with_queue_of(max_cost);
-    (restricted.then(|| SuccessorGenerator::restricted(task, &reachable)), heuristic_task)
-}
-
-/// Searches `task` from `init` to `goal`.
+/// Searches `task` from `init` to `goal`, with the pruning that `cache` (if any) keeps from
+/// earlier searches.
+///
+/// Operators that cannot apply in any state reachable from `init` (relaxed reachability: e.g.
+/// another robot's actions while one robot acts) are left out of the search when that leaves out
+/// at least a fifth of them or the heuristic wants unit costs (otherwise `successors` serves), and
+/// the heuristic's relaxation keeps only the reachable operators that matter to `goal`
+/// ([`goal_relevant`](crate::heuristic::goal_relevant)): the same heuristic values from fewer
+/// operators.
 pub fn search(
     task: &Task,
     relaxed: &crate::heuristic::RelaxedTask,
     successors: &SuccessorGenerator,
+    cache: Option<&PruningCache>,
     init: &State,
     goal: &crate::task::Goal,
     options: &SearchOptions,
 ) -> SearchResult {
     let start = Instant::now();
-    // Operators that cannot apply in any state reachable from `init` (relaxed reachability:
-    // e.g. another robot's actions while one robot acts) are left out of this search.
-    let (local, relaxed) = relevant_operators(task, relaxed, init, goal, options.unit_cost_heuristic);
-    let relaxed = &relaxed;
-    let successors = local.as_ref().unwrap_or(successors);
+    let unit_costs = options.unit_cost_heuristic;
+    let pruning = match cache {
+        Some(cache) => cache.prune(task, relaxed, init, goal, unit_costs),
+        None => pruning::prune(task, relaxed, init, goal, unit_costs),
+    };
+    let relaxed = &*pruning.relaxed;
+    let successors = pruning.successors(task).unwrap_or(successors);
     let mut space = SearchSpace {
         task,
         successors,
