@@ -373,10 +373,7 @@ pub fn search(
 ) -> SearchResult {
     let start = Instant::now();
     let unit_costs = options.unit_cost_heuristic;
-    let pruning = match cache {
-        Some(cache) => cache.prune(task, relaxed, init, goal, unit_costs),
-        None => pruning::prune(task, relaxed, init, goal, unit_costs),
-    };
+    let pruning = pruning::prune(cache, task, relaxed, init, goal, unit_costs);
     let relaxed = &*pruning.relaxed;
     let successors = pruning.successors(task).unwrap_or(successors);
     let mut space = SearchSpace {

@@ -153,59 +153,50 @@ fn relevant_relaxation(
     RelaxedTask::restricted(task, &relevant, unit_costs).with_queue_of(max_cost)
 }
 
-/// The pruning of a search of `task` from `init` to `goal`, computed anew.
+/// The pruning of a search of `task` from `init` to `goal`: from `cache` where a search before
+/// reached the same facts (and, for the relaxation, had the same goal and cost type), else
+/// computed anew.
 pub(crate) fn prune(
+    cache: Option<&PruningCache>,
     task: &Task,
     relaxed: &RelaxedTask,
     init: &State,
     goal: &Goal,
     unit_costs: bool,
 ) -> Pruning {
-    let reachable = Arc::new(reachable_ops(task, relaxed, &relaxed.reachable_from(init), 0));
-    let heuristic = relevant_relaxation(task, relaxed, &reachable, goal, unit_costs);
-    Pruning {
-        own_successors: reachable.prunes_a_fifth || unit_costs,
-        reachable,
-        relaxed: Arc::new(heuristic),
-    }
+    let reached = relaxed.reachable_from(init);
+    let relaxation = |reachable: &Reachable| relevant_relaxation(task, relaxed, reachable, goal, unit_costs);
+    let (reachable, heuristic) = match cache {
+        None => {
+            let reachable = reachable_ops(task, relaxed, &reached, 0);
+            let heuristic = relaxation(&reachable);
+            (Arc::new(reachable), Arc::new(heuristic))
+        }
+        Some(cache) => {
+            // Built outside the lock (another thread may build the same entry meanwhile: the
+            // first inserted is kept, and both are the same).
+            let known = cache.lock().by_reached.get(reached);
+            let reachable = known.unwrap_or_else(|reached| {
+                let id = cache.next_id();
+                let r = Arc::new(reachable_ops(task, relaxed, &reached, id));
+                cache.lock().by_reached.insert(reached, r)
+            });
+            let known = cache.lock().by_goal.get((reachable.id, unit_costs, goal.clone()));
+            let heuristic = known.unwrap_or_else(|key| {
+                let h = Arc::new(relaxation(&reachable));
+                cache.lock().by_goal.insert(key, h)
+            });
+            (reachable, heuristic)
+        }
+    };
+    Pruning { own_successors: reachable.prunes_a_fifth || unit_costs, reachable, relaxed: heuristic }
 }
 
 impl PruningCache {
-    /// [`prune`]'s answer, from the cache where a search before reached the same facts (and, for
-    /// the relaxation, had the same goal and cost type).
-    pub(crate) fn prune(
-        &self,
-        task: &Task,
-        relaxed: &RelaxedTask,
-        init: &State,
-        goal: &Goal,
-        unit_costs: bool,
-    ) -> Pruning {
-        let reached = relaxed.reachable_from(init);
-        // Built outside the lock (another thread may build the same entry meanwhile: the first
-        // inserted is kept, and both are the same).
-        let known = self.lock().by_reached.get(reached);
-        let reachable = match known {
-            Ok(r) => r,
-            Err(reached) => {
-                let id = {
-                    let mut e = self.lock();
-                    e.made += 1;
-                    e.made
-                };
-                let r = Arc::new(reachable_ops(task, relaxed, &reached, id));
-                self.lock().by_reached.insert(reached, r)
-            }
-        };
-        let known = self.lock().by_goal.get((reachable.id, unit_costs, goal.clone()));
-        let heuristic = match known {
-            Ok(h) => h,
-            Err(key) => {
-                let h = Arc::new(relevant_relaxation(task, relaxed, &reachable, goal, unit_costs));
-                self.lock().by_goal.insert(key, h)
-            }
-        };
-        Pruning { own_successors: reachable.prunes_a_fifth || unit_costs, reachable, relaxed: heuristic }
+    fn next_id(&self) -> u64 {
+        let mut e = self.lock();
+        e.made += 1;
+        e.made
     }
 
     fn lock(&self) -> std::sync::MutexGuard<'_, Entries> {
