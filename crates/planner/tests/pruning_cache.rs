@@ -8,7 +8,7 @@
 
 mod common;
 
-use common::{grounded, random_walk};
+use common::{grounded, next_random, random_walk};
 use courtesy_planner::heuristic::{Combine, RelaxedExploration, RelaxedTask};
 use courtesy_planner::search::{search, SuccessorGenerator};
 use courtesy_planner::{Algorithm, Goal, Grounded, SearchOptions, State};
@@ -116,8 +116,7 @@ fn reachability_is_the_explorations(g: &Grounded, steps: usize) -> usize {
     for _ in 0..steps {
         let mut s = State::empty(n);
         for f in 0..n as u32 {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            if (seed >> 33) % 3 == 0 {
+            if next_random(&mut seed) % 3 == 0 {
                 s.insert(f);
             }
         }
@@ -126,10 +125,10 @@ fn reachability_is_the_explorations(g: &Grounded, steps: usize) -> usize {
     let mut unreachable = 0;
     for (i, state) in states.iter().enumerate() {
         exploration.explore(state);
-        let bits = relaxed.reachable_from(state);
-        for f in 0..2 * n {
-            let reached = bits[f / 64] >> (f % 64) & 1 == 1;
-            assert_eq!(reached, exploration.reached(f as u32), "relaxed fact {f} from state {i}");
+        let reachable = relaxed.reachable_from(state);
+        for f in 0..2 * n as u32 {
+            let reached = reachable.has(f);
+            assert_eq!(reached, exploration.reached(f), "relaxed fact {f} from state {i}");
             unreachable += usize::from(!reached);
         }
     }

@@ -152,41 +152,35 @@ impl RelaxedTask {
         self
     }
 
-    /// The relaxed facts (facts and complements) reachable from `state`, one bit each (fact f
-    /// at bit f % 64 of word f / 64): those to which an exploration gives a finite cost, found
+    /// The relaxed facts (facts and complements) reachable from `state`, as a set over the
+    /// `2 × facts` relaxed facts: those to which an exploration gives a finite cost, found
     /// without costs or a queue, since a search asks it of its start only to prune.
-    pub fn reachable_from(&self, state: &State) -> Vec<u64> {
+    pub fn reachable_from(&self, state: &State) -> State {
         let n = self.num_facts as FactId;
-        let mut bits = vec![0u64; (2 * self.num_facts).div_ceil(64)];
+        let mut reached = State::empty(2 * self.num_facts);
         let mut left: Vec<u32> = self.initial_pending.iter().map(|p| p.unsatisfied).collect();
         let mut work: Vec<FactId> = Vec::with_capacity(2 * self.num_facts);
-        let reach = |l: FactId, bits: &mut [u64], work: &mut Vec<FactId>| {
-            let (word, bit) = (l as usize / 64, 1u64 << (l % 64));
-            if bits[word] & bit == 0 {
-                bits[word] |= bit;
+        let reach = |l: FactId, reached: &mut State, work: &mut Vec<FactId>| {
+            if !reached.has(l) {
+                reached.insert(l);
                 work.push(l);
             }
         };
         for f in 0..n {
-            reach(if state.has(f) { f } else { n + f }, &mut bits, &mut work);
+            reach(if state.has(f) { f } else { n + f }, &mut reached, &mut work);
         }
         for &u in &self.no_pre {
-            self.effects_of(u).iter().for_each(|&l| reach(l, &mut bits, &mut work));
+            self.effects_of(u).iter().for_each(|&l| reach(l, &mut reached, &mut work));
         }
         while let Some(f) = work.pop() {
             for &u in self.watchers(f) {
                 left[u as usize] -= 1;
                 if left[u as usize] == 0 {
-                    self.effects_of(u).iter().for_each(|&l| reach(l, &mut bits, &mut work));
+                    self.effects_of(u).iter().for_each(|&l| reach(l, &mut reached, &mut work));
                 }
             }
         }
-        bits
-    }
-
-    /// The facts of the task it relaxes (its relaxed facts are twice as many).
-    pub fn num_facts(&self) -> usize {
-        self.num_facts
+        reached
     }
 
     /// The cost of its dearest operator.

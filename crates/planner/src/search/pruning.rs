@@ -9,7 +9,7 @@
 use crate::heuristic::{goal_relevant, max_relaxed_cost, RelaxedTask};
 use crate::search::SuccessorGenerator;
 use crate::state::State;
-use crate::task::{Cost, FactId, Goal, Task};
+use crate::task::{Cost, Goal, Task};
 use rustc_hash::FxHashMap;
 use std::sync::{Arc, Mutex, OnceLock};
 
@@ -24,6 +24,14 @@ pub(crate) struct Reachable {
     prunes_a_fifth: bool,
     /// That generator, built when a search first asks for it.
     successors: OnceLock<SuccessorGenerator>,
+}
+
+impl Reachable {
+    /// Whether a search over these operators uses its own successor generator: when they leave
+    /// out a fifth, or its heuristic wants unit costs.
+    fn own_successors(&self, unit_costs: bool) -> bool {
+        self.prunes_a_fifth || unit_costs
+    }
 }
 
 /// One search's pruning: its successor generator (`None`: the task's own serves) and its
@@ -107,7 +115,7 @@ pub struct PruningCache {
 }
 
 struct Entries {
-    by_reached: Generations<Vec<u64>, Arc<Reachable>>,
+    by_reached: Generations<State, Arc<Reachable>>,
     by_goal: Generations<(u64, bool, Goal), Arc<RelaxedTask>>,
     made: u64,
 }
@@ -129,10 +137,10 @@ impl std::fmt::Debug for PruningCache {
     }
 }
 
-fn reachable_ops(task: &Task, relaxed: &RelaxedTask, reached: &[u64], id: u64) -> Reachable {
-    let holds = |f: FactId| reached[f as usize / 64] >> (f % 64) & 1 == 1;
+/// The operators all of whose preconditions are among the `reached` relaxed facts.
+fn reachable_ops(task: &Task, relaxed: &RelaxedTask, reached: &State, id: u64) -> Reachable {
     let ops: Vec<bool> =
-        task.operators.iter().map(|o| relaxed.literals(&o.pre).iter().all(|&f| holds(f))).collect();
+        task.operators.iter().map(|o| relaxed.literals(&o.pre).iter().all(|&f| reached.has(f))).collect();
     let kept = ops.iter().filter(|&&k| k).count();
     Reachable { id, prunes_a_fifth: kept * 5 <= task.operators.len() * 4, ops, successors: OnceLock::new() }
 }
@@ -146,9 +154,11 @@ fn relevant_relaxation(
     goal: &Goal,
     unit_costs: bool,
 ) -> RelaxedTask {
-    let own_successors = reachable.prunes_a_fifth || unit_costs;
-    let max_cost: Cost =
-        if own_successors { max_relaxed_cost(task, &reachable.ops, unit_costs) } else { relaxed.max_cost() };
+    let max_cost: Cost = if reachable.own_successors(unit_costs) {
+        max_relaxed_cost(task, &reachable.ops, unit_costs)
+    } else {
+        relaxed.max_cost()
+    };
     let relevant = goal_relevant(task, &reachable.ops, goal);
     RelaxedTask::restricted(task, &relevant, unit_costs).with_queue_of(max_cost)
 }
@@ -189,7 +199,7 @@ pub(crate) fn prune(
             (reachable, heuristic)
         }
     };
-    Pruning { own_successors: reachable.prunes_a_fifth || unit_costs, reachable, relaxed: heuristic }
+    Pruning { own_successors: reachable.own_successors(unit_costs), reachable, relaxed: heuristic }
 }
 
 impl PruningCache {

@@ -37,6 +37,13 @@ pub fn grounded(domain: &str, problem: &str) -> Grounded {
     Grounded::new(d, p).unwrap()
 }
 
+/// The next number of a linear congruential generator advanced in `seed` (its high bits), the
+/// same natively and in wasm.
+pub fn next_random(seed: &mut u64) -> u64 {
+    *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+    *seed >> 33
+}
+
 /// The first `steps` states of a walk of random applicable operators from the initial state,
 /// fewer if it meets a state where none applies. The operators are drawn by a linear
 /// congruential generator advanced in `seed`, so a walk is the same natively and in wasm, and
@@ -49,8 +56,7 @@ pub fn random_walk(g: &Grounded, seed: &mut u64, steps: usize) -> Vec<courtesy_p
         if applicable.is_empty() {
             break;
         }
-        *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        states.push(applicable[(*seed >> 33) as usize % applicable.len()].apply(s));
+        states.push(applicable[next_random(seed) as usize % applicable.len()].apply(s));
     }
     states
 }
