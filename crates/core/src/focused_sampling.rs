@@ -37,7 +37,7 @@ use courtesy_planner::{
     Conjunction, FactId, Goal, Grounded, OpId, PairReachability, Plan, SearchOptions, State,
 };
 use serde::{Deserialize, Serialize};
-use std::cell::OnceCell;
+use std::cell::{OnceCell, RefCell};
 use std::collections::HashSet;
 use web_time::{Duration, Instant};
 
@@ -265,11 +265,21 @@ pub(crate) struct Proxy {
 /// candidates as they were. They are a fifth of a three-robot step's search effort (a cook
 /// asked to leave a pan clean, a server to leave a box full).
 ///
-/// The proof is h² pair reachability from where their searches start, with some help actions
-/// left out: a goal that it does not reach without a set of actions has no plan without one
-/// of them. The help actions are split into the base plan's, each on its own, and all others;
-/// every part proven necessary is a help call of its own, since the parts share no action, so
-/// when more parts are necessary than the base plan calls help, every plan calls more.
+/// The proof is h² pair reachability from where their searches start, in two ways; either
+/// suffices.
+/// - **By parts**, with some help actions left out: a goal that it does not reach without a
+///   set of actions has no plan without one of them. The help actions are split into the base
+///   plan's, each on its own, and all others; every part proven necessary is a help call of its
+///   own, since the parts share no action, so when more parts are necessary than the base plan
+///   calls help, every plan calls more.
+/// - **By count**, whichever help actions: the pairs reachable with at most k help calls, for
+///   k up to the base plan's calls ([`PairReachability::with_one_more`]); a goal the last of
+///   them does not reach needs one call more. This is what proves a help action needed twice:
+///   the cook's pan washed by the Cleaner so that it can cook, then asked to be left clean, or a
+///   box refilled by the Server, used, and asked to be left full. By parts alone, such proxies
+///   were searched, often to both caps, for plans that could only be rejected; the count
+///   leaves 0.91 of a learned three-robot step's evaluations (docs/results/README.md). It
+///   cannot see everything: h² keeps pairs, not which calls made them.
 struct HelpProof<'a> {
     grounded: &'a Grounded,
     from: &'a State,
@@ -283,6 +293,8 @@ struct HelpProof<'a> {
     /// many literals.
     others: OnceCell<Option<PairReachability>>,
     each: Vec<OnceCell<Option<PairReachability>>>,
+    /// By count: the pairs reachable with at most 0, 1, ... help calls, as far as asked.
+    calls: RefCell<Vec<Option<PairReachability>>>,
 }
 
 impl<'a> HelpProof<'a> {
@@ -296,11 +308,42 @@ impl<'a> HelpProof<'a> {
         allowed_ops.sort_unstable();
         allowed_ops.dedup();
         let each = allowed_ops.iter().map(|_| OnceCell::new()).collect();
-        HelpProof { grounded, from, without_help, allowed, allowed_ops, others: OnceCell::new(), each }
+        let calls = RefCell::new(Vec::new());
+        HelpProof { grounded, from, without_help, allowed, allowed_ops, others: OnceCell::new(), each, calls }
     }
 
-    /// Whether every plan from `from` to `goal` is proven to call help more than allowed.
+    /// Whether every plan from `from` to `goal` is proven to call help more than allowed, by
+    /// parts or by count. With no call allowed the two are one table (the pairs without any
+    /// help action), so the count is not asked again.
     fn needs_more_help(&self, goal: &Goal) -> bool {
+        self.by_parts(goal) || (self.allowed > 0 && self.by_count(goal))
+    }
+
+    /// The proof by count: no table of at most `allowed` calls reaches `goal`. The tables only
+    /// grow with the count, so the first one that reaches the goal ends the proof, and later
+    /// ones are not computed for it.
+    fn by_count(&self, goal: &Goal) -> bool {
+        let Some(without_help) = &self.without_help else { return false };
+        let task = self.grounded.task();
+        let mut calls = self.calls.borrow_mut();
+        for k in 0..=self.allowed {
+            if calls.len() == k {
+                let help: Vec<bool> = without_help.iter().map(|&free| !free).collect();
+                let table = match calls.last() {
+                    None => PairReachability::from_state_with(task, self.from, without_help),
+                    Some(fewer) => fewer.as_ref().map(|t| t.with_one_more(task, &help, without_help)),
+                };
+                calls.push(table);
+            }
+            if calls[k].as_ref().is_none_or(|t| t.reaches(goal)) {
+                return false;
+            }
+        }
+        true
+    }
+
+    /// The proof by parts.
+    fn by_parts(&self, goal: &Goal) -> bool {
         let Some(without_help) = &self.without_help else { return false };
         // A help action called twice is one part for two calls: the parts cannot outnumber them.
         if self.allowed_ops.len() < self.allowed {
@@ -709,7 +752,7 @@ fn state_flags(kind: WorldKind) -> &'static [&'static str] {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::planning::plan_task;
+    use crate::planning::{plan_task, plan_with, task_search_portfolio};
 
     /// The Cook's `make-oats` in the restaurant of seed 0 with the Server present, and its
     /// base plan.
@@ -762,6 +805,22 @@ mod tests {
         assert!(report.evaluated < wide_report.evaluated);
     }
 
+    /// `task`'s step from `state`: where its robot starts, its goal, its base plan, where that
+    /// ends and how many help calls it makes; `None` when the task has no plan.
+    fn step(
+        world: &World,
+        g: &Grounded,
+        state: &State,
+        task: &crate::world::task::Task,
+    ) -> Option<(State, Goal, Plan, State, usize)> {
+        let start = world.with_acting(state, &task.robot).unwrap();
+        let goal = world.goal(task).unwrap();
+        let base = plan_task(g, &start, &goal).ok()?;
+        let end = base.end_state(g.task(), &start);
+        let help = help_calls(g, &base);
+        Some((start, goal, base, end, help))
+    }
+
     /// In a three-robot restaurant, the proxies that [`HelpProof`] keeps from their searches:
     /// whatever plan the proxies' searches find for one calls more help than the base plan, so
     /// it could not have been a candidate. Tasks whose base plan calls help and tasks whose plan
@@ -776,11 +835,9 @@ mod tests {
         let mut proven = [0, 0];
         for r in &world.responsibilities {
             for (task, _) in &r.tasks {
-                let start = world.with_acting(&init, &task.robot).unwrap();
-                let goal = world.goal(task).unwrap();
-                let Ok(base) = plan_task(&g, &start, &goal) else { continue };
-                let base_end = base.end_state(g.task(), &start);
-                let base_help = help_calls(&g, &base);
+                let Some((start, goal, base, base_end, base_help)) = step(&world, &g, &init, task) else {
+                    continue;
+                };
                 let help = HelpProof::new(&g, &start, Some(&base));
                 let (_, report) = focused_sampling(&world, &g, &start, &goal, &base, &options);
                 let mut here = 0;
@@ -801,6 +858,50 @@ mod tests {
             }
         }
         assert!(proven[0] > 0 && proven[1] > 0, "proven without help / with: {proven:?}");
+    }
+
+    /// Along myopic three-robot sequences (each robot given its tasks in turn, development
+    /// seeds' worlds), the proxies that only the proof
+    /// by count refuses: each needs a help action twice or more help calls than the base plan,
+    /// in ways that leaving out some help actions does not show (a pan washed so that it can
+    /// cook, then asked to be left clean). Whatever plan a search finds for one calls more help
+    /// than the base plan.
+    #[test]
+    fn proxies_proven_to_need_more_help_calls_by_count_would_have_been_rejected() {
+        let robots: Vec<String> = ["cook", "server", "cleaner"].map(String::from).to_vec();
+        let options = SamplingOptions::default();
+        let (mut by_count_only, mut solved) = (0, 0);
+        for seed in 31000..31004 {
+            let world = World::generate(WorldKind::Restaurant, seed);
+            let g = world.grounded().unwrap();
+            let mut state = world.initial_state(&robots).unwrap();
+            let turns = (0..10)
+                .flat_map(|k| world.responsibilities.iter().map(move |r| &r.tasks[k % r.tasks.len()].0));
+            for task in turns {
+                let Some((start, goal, base, base_end, base_help)) = step(&world, &g, &state, task) else {
+                    continue;
+                };
+                let help = HelpProof::new(&g, &start, Some(&base));
+                for proxy in proposals(&world, &g, &start, &base, &base_end, &options) {
+                    let Some(proxy_goal) = proxy_goal(&goal, &proxy, &base_end) else { continue };
+                    if help.by_parts(&proxy_goal) || !help.needs_more_help(&proxy_goal) {
+                        continue;
+                    }
+                    by_count_only += 1;
+                    // A task's whole portfolio, more than the proxies' searches get.
+                    if let Ok(plan) = plan_with(&g, &start, &proxy_goal, &task_search_portfolio()) {
+                        solved += 1;
+                        let calls = help_calls(&g, &plan);
+                        assert!(calls > base_help, "{:?}: {calls} help calls, base {base_help}", proxy.names);
+                    }
+                }
+                state = base_end;
+            }
+        }
+        assert!(
+            by_count_only > 0 && solved > 0,
+            "proven by count only {by_count_only}, of them solved {solved}"
+        );
     }
 
     #[test]

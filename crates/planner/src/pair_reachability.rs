@@ -186,40 +186,60 @@ impl PairReachability {
 
     /// One pass over the operators; whether any pair became reachable.
     fn apply_all(&mut self, operators: &[LiteralOperator]) -> bool {
+        let mut firing = Firing::new(self.words);
         let mut changed = false;
-        let mut kept = vec![0u64; self.words];
-        let mut with_condition = vec![0u64; self.words];
-        let mut made: Vec<u32> = Vec::new();
         for o in operators {
-            if !self.pairwise(&o.pre) {
-                continue;
+            if firing.read(self, o) {
+                changed |= self.write(o, &mut firing);
             }
-            // What may still hold afterwards: held with the precondition, not surely made false.
-            self.compatible(&o.pre, &mut kept);
-            for &l in &o.falsified {
-                kept[l as usize / 64] &= !(1 << (l % 64));
+        }
+        changed
+    }
+
+    /// The pairs of the states reachable from those of `self` with at most one more application
+    /// of the operators `counted` allows (any one of them) and any number of those `free`
+    /// allows: from the pairs reachable with at most k applications, those with at most k + 1.
+    /// `self` must already be closed under `free`, as what [`from_state_with`](Self::from_state_with)
+    /// returns with the same `free` is. A goal unreached by the k-th table has no plan that applies
+    /// the counted operators k times or fewer: the way to prove a plan needs more than k help calls,
+    /// whichever help actions it makes.
+    pub fn with_one_more(&self, task: &Task, counted: &[bool], free: &[bool]) -> PairReachability {
+        let literal_operators = |keep: &[bool]| -> Vec<LiteralOperator> {
+            let kept = task.operators.iter().zip(keep).filter(|(_, &k)| k);
+            kept.map(|(o, _)| self.literal_operator(o)).collect()
+        };
+        let mut next = self.clone();
+        let mut firing = Firing::new(self.words);
+        // Each counted operator fires once from the pairs before (read from `self`, never from
+        // what another counted operator has just made), so no state gets two applications.
+        for o in &literal_operators(counted) {
+            if firing.read(self, o) {
+                next.write(o, &mut firing);
             }
-            made.clear();
-            changed |= self.make_true(&o.effect, &kept);
-            made.extend_from_slice(&o.effect);
-            for c in &o.conditional {
-                if !self.pairwise(&c.with_pre) {
-                    continue;
-                }
-                self.compatible(&c.condition, &mut with_condition);
-                for (x, y) in with_condition.iter_mut().zip(&kept) {
-                    *x &= y;
-                }
-                changed |= self.make_true(&c.effect, &with_condition);
-                made.extend_from_slice(&c.effect);
+        }
+        let free = literal_operators(free);
+        while next.apply_all(&free) {}
+        next
+    }
+
+    /// Makes true what `o` may make true where `firing` (read for `o`) says it may fire; whether
+    /// any pair was new.
+    fn write(&mut self, o: &LiteralOperator, firing: &mut Firing) -> bool {
+        let mut changed = self.make_true(&o.effect, &firing.kept);
+        firing.made.clear();
+        firing.made.extend_from_slice(&o.effect);
+        for (i, c) in o.conditional.iter().enumerate() {
+            if let Some(with_condition) = firing.condition(i) {
+                changed |= self.make_true(&c.effect, with_condition);
+                firing.made.extend_from_slice(&c.effect);
             }
-            // Two literals the operator may make true together.
-            for (i, &a) in made.iter().enumerate() {
-                for &b in &made[i + 1..] {
-                    if b != self.complement(a) && !self.pair(a, b) {
-                        self.set(a, b);
-                        changed = true;
-                    }
+        }
+        // Two literals the operator may make true together.
+        for (i, &a) in firing.made.iter().enumerate() {
+            for &b in &firing.made[i + 1..] {
+                if b != self.complement(a) && !self.pair(a, b) {
+                    self.set(a, b);
+                    changed = true;
                 }
             }
         }
@@ -250,6 +270,59 @@ impl PairReachability {
             }
         }
         changed
+    }
+}
+
+/// What one operator may do from a table of pairs: read from one table and written into
+/// another (or the same), so that a single application can be made from the pairs before it.
+struct Firing {
+    words: usize,
+    /// What may still hold afterwards: held with the precondition, not surely made false.
+    kept: Vec<u64>,
+    /// Per conditional effect, whether it may fire, and what may hold with its condition too.
+    fires: Vec<bool>,
+    with_condition: Vec<u64>,
+    made: Vec<u32>,
+}
+
+impl Firing {
+    fn new(words: usize) -> Firing {
+        Firing {
+            words,
+            kept: vec![0; words],
+            fires: Vec::new(),
+            with_condition: Vec::new(),
+            made: Vec::new(),
+        }
+    }
+
+    /// Whether `o` may fire in `from`'s pairs, and if so what it keeps and where its
+    /// conditional effects may fire.
+    fn read(&mut self, from: &PairReachability, o: &LiteralOperator) -> bool {
+        if !from.pairwise(&o.pre) {
+            return false;
+        }
+        from.compatible(&o.pre, &mut self.kept);
+        for &l in &o.falsified {
+            self.kept[l as usize / 64] &= !(1 << (l % 64));
+        }
+        let w = self.words;
+        self.fires.clear();
+        self.with_condition.resize(w * o.conditional.len(), 0);
+        for (i, c) in o.conditional.iter().enumerate() {
+            let fires = from.pairwise(&c.with_pre);
+            self.fires.push(fires);
+            if fires {
+                let into = &mut self.with_condition[i * w..(i + 1) * w];
+                from.compatible(&c.condition, into);
+                into.iter_mut().zip(&self.kept).for_each(|(x, y)| *x &= y);
+            }
+        }
+        true
+    }
+
+    fn condition(&self, i: usize) -> Option<&[u64]> {
+        self.fires[i].then(|| &self.with_condition[i * self.words..(i + 1) * self.words])
     }
 }
 
@@ -315,5 +388,47 @@ mod tests {
         assert!(with(&[false, true]).reaches(&clean));
         assert!(with(&[true, true]).reaches(&clean));
         assert!(PairReachability::from_state(&task, &s).unwrap().reaches(&clean));
+    }
+
+    /// Facts 0 "clean", 1 "first done", 2 "second done". Washing (operator 0, the counted one)
+    /// makes the item clean; each use needs it clean and dirties it, and the second needs the
+    /// first. Two washes are needed: the pairs of one wash do not have "clean and first done".
+    #[test]
+    fn an_operator_needed_twice_is_counted_twice() {
+        let task = Task {
+            facts: vec!["(clean)".into(), "(first)".into(), "(second)".into()],
+            operators: vec![op(&[], &[0], &[]), op(&[0], &[1], &[0]), op(&[0, 1], &[2], &[0])],
+            init: State::empty(3),
+            goal: Goal::all_of(vec![2]),
+            has_costs: false,
+        };
+        let (counted, free) = ([true, false, false], [false, true, true]);
+        let second = Goal::all_of(vec![2]);
+        let none = PairReachability::from_state_with(&task, &State::empty(3), &free).unwrap();
+        let once = none.with_one_more(&task, &counted, &free);
+        let twice = once.with_one_more(&task, &counted, &free);
+        assert!(!none.pair(0, 0) && !none.reaches(&second));
+        assert!(once.pair(1, 1) && !once.pair(0, 1) && !once.reaches(&second));
+        assert!(twice.pair(0, 1) && twice.reaches(&second));
+        // The tables only grow: what fewer calls reach, more calls reach too.
+        assert!(once.rows.iter().zip(&twice.rows).all(|(a, b)| a & !b == 0));
+    }
+
+    /// Facts 0 "x", 1 "y". Two counted operators, the second needing what the first makes: one
+    /// more call must not apply both, so "y" takes two.
+    #[test]
+    fn one_more_call_is_one_counted_operator_not_a_chain_of_them() {
+        let task = Task {
+            facts: vec!["(x)".into(), "(y)".into()],
+            operators: vec![op(&[], &[0], &[]), op(&[0], &[1], &[])],
+            init: State::empty(2),
+            goal: Goal::all_of(vec![1]),
+            has_costs: false,
+        };
+        let (counted, free) = ([true, true], [false, false]);
+        let none = PairReachability::from_state_with(&task, &State::empty(2), &free).unwrap();
+        let once = none.with_one_more(&task, &counted, &free);
+        assert!(once.pair(0, 0) && !once.pair(1, 1), "y after one call");
+        assert!(once.with_one_more(&task, &counted, &free).pair(1, 1));
     }
 }

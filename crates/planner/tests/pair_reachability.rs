@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{breadth_first, grounded, random_walk};
+use common::{breadth_first, grounded, next_random, random_walk};
 use courtesy_planner::{Grounded, Outcome, PairReachability, SearchOptions, State};
 use wasm_bindgen_test::*;
 
@@ -83,4 +83,45 @@ fn a_clean_pan_on_a_table_without_the_cleaner_is_a_dead_end_the_pairs_prove() {
     // Coffee needs no pan: that task stays reachable.
     let coffee = g.parse_goal("coffee", "(exists (?m - mug) (contains ?m coffee))").unwrap();
     assert!(r.reaches(&coffee));
+}
+
+/// Counting help calls (`PairReachability::with_one_more`): along random walks in the
+/// restaurant that call help often, every pair true after k help calls is marked in the table
+/// of at most k calls (a table that missed one would prove a plan needs more help than it does).
+#[wasm_bindgen_test(unsupported = test)]
+fn in_the_restaurant_every_pair_after_k_help_calls_is_marked_in_the_kth_table() {
+    let g = grounded(
+        file!("domains/restaurant/domain.pddl"),
+        file!("tests/fixtures/restaurant/food-on-stove.pddl"),
+    );
+    let ops = &g.task().operators;
+    let help: Vec<bool> = ops.iter().map(|o| o.name.starts_with("(help-")).collect();
+    let free: Vec<bool> = help.iter().map(|&h| !h).collect();
+    let mut tables = vec![PairReachability::from_state_with(g.task(), g.init(), &free).unwrap()];
+    for k in 1..=3 {
+        let more = tables[k - 1].with_one_more(g.task(), &help, &free);
+        assert_eq!(unmarked_pair(&g, &more, g.init()), None);
+        tables.push(more);
+    }
+    let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+    let mut calls_seen = [0usize; 4];
+    for _ in 0..40 {
+        let (mut s, mut calls) = (g.init().clone(), 0);
+        for _ in 0..150 {
+            let applicable: Vec<usize> = (0..ops.len()).filter(|&o| ops[o].applicable(&s)).collect();
+            let helping: Vec<usize> = applicable.iter().copied().filter(|&o| help[o]).collect();
+            // Half the time a help call, when one applies, so that walks reach several.
+            let pick =
+                if !helping.is_empty() && next_random(&mut seed) % 2 == 0 { &helping } else { &applicable };
+            let Some(&o) = pick.get(next_random(&mut seed) as usize % pick.len().max(1)) else { break };
+            s = ops[o].apply(&s);
+            calls += usize::from(help[o]);
+            if calls > 3 {
+                break;
+            }
+            calls_seen[calls] += 1;
+            assert_eq!(unmarked_pair(&g, &tables[calls], &s), None, "after {calls} help calls");
+        }
+    }
+    assert!(calls_seen.iter().all(|&n| n > 0), "states seen after 0..=3 calls: {calls_seen:?}");
 }

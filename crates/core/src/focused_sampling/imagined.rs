@@ -50,8 +50,12 @@ const JOINT_PLACEMENTS: usize = 2;
 /// Focused sampling screened on imagined states: the base plan first, then the planned,
 /// accepted, distinct proposals in the order the screen ranked them. The same checks as
 /// [`super::focused_sampling`] keep or reject each; a proposal whose edit is illegal is skipped,
-/// and one proven to need more help than the base plan calls ([`HelpProof`]) is refused before
-/// it is imagined: its plan would be rejected, so it must not take one of the planned places.
+/// and one proven to need more help than the base plan calls ([`HelpProof`], by parts) is
+/// refused before it is imagined: its plan would be rejected, so it must not take one of the
+/// planned places. The proof by count is not asked here: it refuses other proposals before the
+/// screen, which then plans others in their places, and on 20 development sequences that made
+/// courteous plans 0.8% dearer, no faster (docs/results/README.md, *Proxies proven to need
+/// more help calls, counted*).
 pub fn imagined_sampling(
     world: &World,
     grounded: &Grounded,
@@ -73,7 +77,7 @@ pub fn imagined_sampling(
     for proxy in wide_proposals(world, grounded, start, base, &base_end).into_iter().take(wide.pool) {
         report.proposed += 1;
         let Some(proxy_goal) = proxy_goal(goal, &proxy, &base_end) else { continue };
-        if help.needs_more_help(&proxy_goal) {
+        if help.by_parts(&proxy_goal) {
             report.needs_help += 1;
             continue;
         }
