@@ -861,11 +861,10 @@ mod tests {
     }
 
     /// Along myopic three-robot sequences (each robot given its tasks in turn, development
-    /// seeds' worlds), the proxies that only the proof
-    /// by count refuses: each needs a help action twice or more help calls than the base plan,
-    /// in ways that leaving out some help actions does not show (a pan washed so that it can
-    /// cook, then asked to be left clean). Whatever plan a search finds for one calls more help
-    /// than the base plan.
+    /// seeds' worlds), the proxies that only the proof by count refuses: each needs a help
+    /// action twice or more help calls than the base plan, in ways that leaving out some help
+    /// actions does not show (a pan washed so that it can cook, then asked to be left clean).
+    /// Whatever plan a search finds for one calls more help than the base plan.
     #[test]
     fn proxies_proven_to_need_more_help_calls_by_count_would_have_been_rejected() {
         let robots: Vec<String> = ["cook", "server", "cleaner"].map(String::from).to_vec();
