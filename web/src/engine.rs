@@ -110,6 +110,9 @@ pub struct Engine {
     session: Option<Session>,
     /// Learned models given at run time (the web app fetches its world's), by world.
     models: HashMap<WorldKind, FetchedModels>,
+    /// The world of the load last [`prepare`](Engine::prepare)d, grounded, with the scenario
+    /// it was built from.
+    prepared: Option<(Scenario, World)>,
 }
 
 impl Engine {
@@ -153,6 +156,29 @@ impl Engine {
         }
     }
 
+    /// Builds and grounds the world that `request` loads, if it is a load, so that the load,
+    /// answered once its models have been fetched, starts in it: a world needs no models, so
+    /// the worker builds it while they download. A world that cannot be built is left for the
+    /// load to report.
+    pub fn prepare(&mut self, request: &Request) {
+        let Request::Load { scenario } = request else { return };
+        crate::constructors::run_once();
+        let world = scenario.world().ok().filter(|w| w.grounded().is_ok());
+        self.prepared = world.map(|w| (scenario.clone(), w));
+    }
+
+    /// The world `scenario` is played in: the one prepared for it, or built now.
+    fn world_of(&mut self, scenario: &Scenario) -> Result<World, courtesy_core::CoreError> {
+        match self.prepared.take() {
+            Some((of, world))
+                if (of.kind, of.seed, &of.edits) == (scenario.kind, scenario.seed, &scenario.edits) =>
+            {
+                Ok(world)
+            }
+            _ => scenario.world(),
+        }
+    }
+
     /// Answers `request`, calling `out` for each response as it is ready (progress first).
     pub fn handle(&mut self, request: Request, out: &mut dyn FnMut(Response)) {
         crate::constructors::run_once();
@@ -166,7 +192,9 @@ impl Engine {
         match request {
             Request::Load { scenario } => {
                 self.session = None;
-                let session = Session::of_scenario(
+                let world = self.world_of(&scenario).map_err(text)?;
+                let session = Session::of_scenario_in(
+                    world,
                     &scenario,
                     &PolicyKind::ALL,
                     &mut |w| self.estimator(scenario.estimator, w, &scenario.tasked()),
@@ -241,7 +269,9 @@ fn web_time_now() -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use courtesy_core::world::edit::Edit;
     use courtesy_core::WorldKind;
+    use std::sync::Arc;
 
     fn run(engine: &mut Engine, request: Request) -> Vec<Response> {
         let mut got = Vec::new();
@@ -272,6 +302,55 @@ mod tests {
             assert_eq!(serde_json::to_value(&back).unwrap(), sent);
         }
         assert_eq!(run(&mut e, Request::Undo), vec![Response::Undone { steps: 0 }]);
+    }
+
+    /// The worker builds and grounds a load's world while the models download: the load then
+    /// plays in that world, and in no other scenario's.
+    #[test]
+    fn a_load_plays_in_the_world_prepared_for_it_and_in_no_other() {
+        let scenario = |seed: u64, edits: Vec<Edit>| Scenario {
+            estimator: EstimatorKind::Oracle,
+            edits,
+            ..Scenario::new(WorldKind::Restaurant, seed)
+        };
+        let task = Task { robot: "cook".into(), id: "make-oats".into(), args: vec![] };
+        let views_of = |e: &mut Engine, scenario: Scenario| {
+            let load = run(e, Request::Load { scenario });
+            assert_eq!(load, vec![Response::Started { steps: 0 }, Response::Loaded { steps: 0 }]);
+            match run(e, Request::Step { task: task.clone() }).pop() {
+                // What each policy planned and where it left the world (not how long it took).
+                Some(Response::Stepped { views, .. }) => views
+                    .into_iter()
+                    .map(|v| (v.policy, v.record.plan, v.record.cost, v.trajectory))
+                    .collect::<Vec<_>>(),
+                other => panic!("{other:?}"),
+            }
+        };
+        let want = views_of(&mut Engine::default(), scenario(4, vec![]));
+
+        let mut e = Engine::default();
+        e.prepare(&Request::Load { scenario: scenario(4, vec![]) });
+        let prepared = e.prepared.as_ref().expect("a world to prepare").1.grounded().unwrap();
+        assert_eq!(views_of(&mut e, scenario(4, vec![])), want);
+        let played = e.session.as_ref().unwrap().world().grounded().unwrap();
+        assert!(Arc::ptr_eq(&prepared, &played), "the prepared world was built again");
+        assert!(e.prepared.is_none(), "a prepared world serves one load");
+
+        let dirty = Edit::SetState { object: "pan1".into(), state: "dirty".into(), on: true };
+        for other in [scenario(5, vec![]), scenario(4, vec![dirty])] {
+            let mut e = Engine::default();
+            e.prepare(&Request::Load { scenario: other.clone() });
+            assert!(e.prepared.is_some(), "{other:?}");
+            assert_eq!(views_of(&mut e, scenario(4, vec![])), want, "played in the world of {other:?}");
+        }
+
+        // A world that cannot be built is not prepared; its load says why.
+        let mut e = Engine::default();
+        let bad = scenario(4, vec![Edit::RemoveObject { object: "teapot9".into() }]);
+        e.prepare(&Request::Load { scenario: bad.clone() });
+        assert!(e.prepared.is_none());
+        let got = run(&mut e, Request::Load { scenario: bad });
+        assert!(matches!(&got[..], [Response::Failed { error }] if error.contains("teapot9")), "{got:?}");
     }
 
     #[test]

@@ -53,8 +53,11 @@ pub fn worker_handle(message: JsValue) {
     };
     if let Some((kind, robots)) = ENGINE.with(|e| e.borrow().models_needed(&request)) {
         WAITING.with(|w| *w.borrow_mut() = Some(VecDeque::from([message])));
+        // The requests go out now, not when the future is first polled (after this returns),
+        // so that the world is built and grounded while the models download.
+        let fetches = start_fetches(kind, &robots);
         wasm_bindgen_futures::spawn_local(async move {
-            let fetched = fetch_models(kind, &robots).await;
+            let fetched = fetched_models(fetches).await;
             ENGINE.with(|e| e.borrow_mut().provide_models(kind, fetched));
             let waiting = WAITING.with(|w| w.borrow_mut().take()).unwrap_or_default();
             // A message may start another fetch; those after it then queue behind it again.
@@ -62,6 +65,7 @@ pub fn worker_handle(message: JsValue) {
                 worker_handle(m);
             }
         });
+        ENGINE.with(|e| e.borrow_mut().prepare(&request));
         return;
     }
     ENGINE.with(|engine| engine.borrow_mut().handle(request, &mut |r| post(&r)));
@@ -80,18 +84,25 @@ pub fn playground_handle(message: JsValue) {
     }
 }
 
-/// Each robot's model of a `kind` world, fetched side by side from beside the page.
-async fn fetch_models(kind: WorldKind, robots: &[String]) -> FetchedModels {
+/// One model's request under way: the robot, the model's path, the response to come.
+type Fetch = (String, String, js_sys::Promise);
+
+/// Requests each robot's model of a `kind` world from beside the page, side by side.
+fn start_fetches(kind: WorldKind, robots: &[String]) -> Vec<Fetch> {
     let scope: web_sys::WorkerGlobalScope = js_sys::global().unchecked_into();
-    let said = |e: JsValue| e.as_string().or_else(|| js_sys::JSON::stringify(&e).ok().map(String::from));
-    let pending: Vec<(String, String, js_sys::Promise)> = robots
+    robots
         .iter()
         .map(|r| {
             let path = model_path(kind, r);
             let promise = scope.fetch_with_str(&path);
             (r.clone(), path, promise)
         })
-        .collect();
+        .collect()
+}
+
+/// The models that `pending` requested, or why one could not be had.
+async fn fetched_models(pending: Vec<Fetch>) -> FetchedModels {
+    let said = |e: JsValue| e.as_string().or_else(|| js_sys::JSON::stringify(&e).ok().map(String::from));
     let mut out = BTreeMap::new();
     for (robot, path, promise) in pending {
         let failed = |why: String| format!("could not fetch {path}: {why}");

@@ -15,6 +15,7 @@ use crate::serve;
 use crate::webdriver::Browser;
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
+use std::time::Duration;
 
 /// One load's figures (see [`FIGURES`]): the page's marks, and the courteous planning time of
 /// its steps (0 without steps).
@@ -23,9 +24,10 @@ type Load = [f64; 5];
 /// What each figure of a [`Load`] is.
 const FIGURES: [&str; 5] = [MARKS[0].1, MARKS[1].1, MARKS[2].1, MARKS[3].1, "the steps' courteous planning"];
 
-/// Loads each of `sites` `rounds` times, alternating, stepping each fresh page `steps` times;
-/// prints the summary and returns it.
-pub fn run(sites: &[PathBuf], rounds: usize, steps: usize) -> Result<Value, String> {
+/// Loads each of `sites` `rounds` times, alternating, stepping each fresh page `steps` times,
+/// every file answered `latency` late (as from a distant host); prints the summary and returns
+/// it.
+pub fn run(sites: &[PathBuf], rounds: usize, steps: usize, latency: Duration) -> Result<Value, String> {
     if sites.is_empty() || rounds == 0 {
         return Err(
             "give at least one built site (a `cargo xtask dist` output) and --rounds 1 or more".into()
@@ -42,7 +44,7 @@ pub fn run(sites: &[PathBuf], rounds: usize, steps: usize) -> Result<Value, Stri
     let chromium = chromium()?;
     let bases: Vec<String> = sites
         .iter()
-        .map(|s| serve::start(s, 0).map(|port| format!("http://127.0.0.1:{port}/")))
+        .map(|s| serve::start_with_latency(s, 0, latency).map(|port| format!("http://127.0.0.1:{port}/")))
         .collect::<Result<_, _>>()?;
     let (_driver, dport) = start_driver()?;
     let mut loads: Vec<Vec<Load>> = vec![Vec::new(); sites.len()];
@@ -114,13 +116,15 @@ fn summary(site: &Path, runs: &[Load]) -> Value {
 
 #[cfg(test)]
 mod tests {
+    use std::time::Duration;
+
     #[test]
     fn a_folder_that_is_not_a_built_site_is_named_before_any_browser_starts() {
         let dir = std::env::temp_dir().join(format!("courtesy-loads-test-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
-        let err = super::run(std::slice::from_ref(&dir), 1, 0).unwrap_err();
+        let err = super::run(std::slice::from_ref(&dir), 1, 0, Duration::ZERO).unwrap_err();
         assert!(err.starts_with(&dir.display().to_string()) && err.contains("not a built site"), "{err}");
-        let err = super::run(&[], 1, 0).unwrap_err();
+        let err = super::run(&[], 1, 0, Duration::ZERO).unwrap_err();
         assert!(err.contains("at least one built site"), "{err}");
         std::fs::remove_dir_all(&dir).unwrap();
     }

@@ -7,7 +7,7 @@
 //!   a real page load: edits the kitchen, steps tasks, checks the costs shown against the CLI's
 //!   for the same scenario (`--cli PATH`: with this `courtesy` binary instead of `cargo run`),
 //!   and measures time to interactive and step times.
-//! - `loads DIR [DIR ...] [--rounds N] [--steps N] [--out FILE]`: the page's load timings from fresh
+//! - `loads DIR [DIR ...] [--rounds N] [--steps N] [--latency MS] [--out FILE]`: the page's load timings from fresh
 //!   browsers, built sites side by side (see [`loads`]).
 //!
 //! `std`, `serde_json` and `clap`: the machine's Chromium, ChromeDriver and wasm-bindgen do the rest.
@@ -77,12 +77,16 @@ enum Task {
         /// Also write every load's marks here, as JSON.
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Hold back every answer of the sites' servers this many milliseconds, as a distant
+        /// host's round trip would (0: the local server as it is).
+        #[arg(long, default_value_t = 0)]
+        latency: u64,
     },
 }
 
 fn run(task: Task) -> Result<(), String> {
-    if let Task::Loads { sites, rounds, steps, out } = &task {
-        let report = loads::run(sites, *rounds, *steps)?;
+    if let Task::Loads { sites, rounds, steps, out, latency } = &task {
+        let report = loads::run(sites, *rounds, *steps, std::time::Duration::from_millis(*latency))?;
         if let Some(out) = out {
             let text = serde_json::to_string_pretty(&report).expect("json") + "\n";
             std::fs::write(out, text).map_err(|e| format!("{}: {e}", out.display()))?;

@@ -5,6 +5,7 @@ use std::io::{BufRead, BufReader, Write};
 use std::net::{TcpListener, TcpStream};
 use std::path::{Path, PathBuf};
 use std::thread;
+use std::time::Duration;
 
 fn content_type(path: &Path) -> &'static str {
     match path.extension().and_then(|e| e.to_str()) {
@@ -34,7 +35,7 @@ fn resolve(root: &Path, target: &str) -> Option<PathBuf> {
     out.is_file().then_some(out)
 }
 
-fn answer(root: &Path, stream: TcpStream) -> std::io::Result<()> {
+fn answer(root: &Path, stream: TcpStream, latency: Duration) -> std::io::Result<()> {
     let mut reader = BufReader::new(stream.try_clone()?);
     let mut line = String::new();
     reader.read_line(&mut line)?;
@@ -46,6 +47,7 @@ fn answer(root: &Path, stream: TcpStream) -> std::io::Result<()> {
     }
     let mut parts = line.split_whitespace();
     let (method, target) = (parts.next().unwrap_or(""), parts.next().unwrap_or("/"));
+    thread::sleep(latency);
     let mut out = stream;
     if method != "GET" && method != "HEAD" {
         return out
@@ -72,6 +74,12 @@ fn answer(root: &Path, stream: TcpStream) -> std::io::Result<()> {
 /// Binds `port` on 127.0.0.1 (0: any free port) and serves `root` from background threads;
 /// returns the port.
 pub fn start(root: &Path, port: u16) -> Result<u16, String> {
+    start_with_latency(root, port, Duration::ZERO)
+}
+
+/// [`start`], with every answer held back `latency` after its request is read, as from a
+/// host that far away (the round trip; the transfer itself stays local).
+pub fn start_with_latency(root: &Path, port: u16, latency: Duration) -> Result<u16, String> {
     let listener = TcpListener::bind(("127.0.0.1", port))
         .map_err(|e| format!("cannot listen on 127.0.0.1:{port}: {e} (try --port with another number)"))?;
     let port = listener.local_addr().map_err(|e| e.to_string())?.port();
@@ -81,7 +89,7 @@ pub fn start(root: &Path, port: u16) -> Result<u16, String> {
             let root = root.clone();
             thread::spawn(move || {
                 // A browser that hangs up mid-answer is not the server's failure.
-                let _ = answer(&root, stream);
+                let _ = answer(&root, stream, latency);
             });
         }
     });
@@ -108,5 +116,24 @@ mod tests {
         assert_eq!(resolve(&root, "/../Cargo.toml"), None);
         assert_eq!(resolve(&root, "/nothing-here"), None);
         assert_eq!(content_type(Path::new("a/b.wasm")), "application/wasm");
+    }
+
+    /// `loads --latency` stands in for a distant host: the answer is whole, and comes no sooner.
+    #[test]
+    fn a_server_with_latency_answers_no_sooner_than_it() {
+        use std::io::Read;
+        let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+        let latency = Duration::from_millis(150);
+        let port = start_with_latency(&root, 0, latency).unwrap();
+        let asked = std::time::Instant::now();
+        let mut stream = TcpStream::connect(("127.0.0.1", port)).unwrap();
+        stream.write_all(b"GET /Cargo.toml HTTP/1.1\r\nHost: x\r\n\r\n").unwrap();
+        let mut answer = String::new();
+        stream.read_to_string(&mut answer).unwrap();
+        assert!(asked.elapsed() >= latency, "answered after {:?}", asked.elapsed());
+        assert!(
+            answer.starts_with("HTTP/1.1 200 OK")
+                && answer.ends_with(&std::fs::read_to_string(root.join("Cargo.toml")).unwrap())
+        );
     }
 }

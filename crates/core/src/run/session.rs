@@ -181,7 +181,18 @@ impl Session {
         make_estimator: &mut MakeEstimator<'_>,
         sampling: SamplingOptions,
     ) -> Result<Session, CoreError> {
-        let world = scenario.world()?;
+        Self::of_scenario_in(scenario.world()?, scenario, policies, make_estimator, sampling)
+    }
+
+    /// [`Session::of_scenario`] in `world`, which is `scenario.world()` built beforehand: the web
+    /// app builds and grounds it while the learned models download.
+    pub fn of_scenario_in(
+        world: World,
+        scenario: &Scenario,
+        policies: &[PolicyKind],
+        make_estimator: &mut MakeEstimator<'_>,
+        sampling: SamplingOptions,
+    ) -> Result<Session, CoreError> {
         scenario.check(&world)?;
         let free = scenario.free.as_deref();
         Self::with_free_robot(world, scenario.robots.clone(), free, policies, make_estimator, sampling)
