@@ -170,11 +170,7 @@ impl Engine {
     /// The world `scenario` is played in: the one prepared for it, or built now.
     fn world_of(&mut self, scenario: &Scenario) -> Result<World, courtesy_core::CoreError> {
         match self.prepared.take() {
-            Some((of, world))
-                if (of.kind, of.seed, &of.edits) == (scenario.kind, scenario.seed, &scenario.edits) =>
-            {
-                Ok(world)
-            }
+            Some((of, world)) if of.has_world_of(scenario) => Ok(world),
             _ => scenario.world(),
         }
     }

@@ -76,6 +76,12 @@ impl Scenario {
         })
     }
 
+    /// Whether `other`'s world is this one's: the same kind, seed and edits, which are all
+    /// [`world`](Self::world) reads (robots, tasks and estimator may differ).
+    pub fn has_world_of(&self, other: &Scenario) -> bool {
+        (self.kind, self.seed, &self.edits) == (other.kind, other.seed, &other.edits)
+    }
+
     /// Checks the robots and tasks against `world` (the scenario's own).
     pub fn check(&self, world: &World) -> Result<(), CoreError> {
         if self.robots.is_empty() {
@@ -282,6 +288,18 @@ fn parse_task(text: &str) -> Result<Task, CoreError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_scenario_has_the_world_of_another_with_its_kind_seed_and_edits() {
+        let s = Scenario::decode("w=restaurant&s=3&r=cook.server&e=set:pan1:dirty:1").unwrap();
+        let others =
+            Scenario::decode("w=restaurant&s=3&r=cleaner&e=set:pan1:dirty:1&t=cleaner:clear-containers");
+        assert!(s.has_world_of(&others.unwrap()));
+        for differs in ["w=restaurant&s=4&r=cook.server&e=set:pan1:dirty:1", "w=restaurant&s=3&r=cook.server"]
+        {
+            assert!(!s.has_world_of(&Scenario::decode(differs).unwrap()), "{differs}");
+        }
+    }
 
     #[test]
     fn the_text_form_round_trips() {
