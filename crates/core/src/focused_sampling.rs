@@ -27,8 +27,8 @@
 
 use crate::error::CoreError;
 use crate::planning::{
-    help_calls, is_help, operators_without_help, plan_with_effort, proxy_search_portfolio, Failure,
-    SearchEffort,
+    help_calls, is_help, operators_without_help, plan_with_effort, plan_with_effort_shared,
+    proxy_search_portfolio, Failure, SearchEffort,
 };
 use crate::workers::StepWorkers;
 use crate::world::edit::Edit;
@@ -416,6 +416,8 @@ type Searched = Option<Option<(Result<Plan, Failure>, SearchEffort)>>;
 /// on the sampling's workers, the answers in the items' order. Each search is on its own (the
 /// same grounded task and start, a portfolio of its own), so they may run at once; the time
 /// budget, if any, is checked as each starts, as it was when they ran one after another.
+/// One after another, the searches share their states' explorations
+/// ([`plan_with_effort_shared`]): the same plans and efforts, less time.
 fn searched_at_once<T: Sync>(
     options: &SamplingOptions,
     grounded: &Grounded,
@@ -424,8 +426,31 @@ fn searched_at_once<T: Sync>(
     goal_of: impl Fn(&T) -> Option<&Goal> + Sync,
 ) -> Vec<Searched> {
     let clock = Instant::now();
+    let out_of_time = || options.time_budget.is_some_and(|b| clock.elapsed() > b);
+    if options.workers.threads() < 2 {
+        let portfolio = options.proxy_portfolio();
+        let goals: Vec<Goal> = items.iter().filter_map(|item| goal_of(item).cloned()).collect();
+        let goals = grounded.shared_goals(start, goals);
+        let shared = RefCell::new(goals.evaluations(grounded.task()));
+        let mut k = 0;
+        let r: Vec<Searched> = items
+            .iter()
+            .map(|item| {
+                if out_of_time() {
+                    return None;
+                }
+                Some(goal_of(item).map(|_| {
+                    let searched = plan_with_effort_shared(grounded, start, (&shared, k), &portfolio);
+                    shared.borrow_mut().done_with(k);
+                    k += 1;
+                    searched
+                }))
+            })
+            .collect();
+        return r;
+    }
     options.workers.map(items, |item| {
-        if options.time_budget.is_some_and(|b| clock.elapsed() > b) {
+        if out_of_time() {
             return None;
         }
         Some(goal_of(item).map(|goal| plan_with_effort(grounded, start, goal, &options.proxy_portfolio())))

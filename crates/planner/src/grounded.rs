@@ -152,6 +152,39 @@ impl Grounded {
     /// Searches from `init` to `goal`. What the search prunes before it starts is kept for the
     /// searches after it ([`PruningCache`]): the same search either way, without the set-up.
     pub fn search(&self, init: &State, goal: &Goal, options: &SearchOptions) -> SearchResult {
-        search::search(&self.task, &self.relaxed, &self.successors, Some(&self.pruning), init, goal, options)
+        self.search_evaluating(init, goal, options, None)
+    }
+
+    /// [`search`](Self::search) with `heuristic` in place of the one `options` names, which it
+    /// must equal on every state (a [`SharedGoal`](crate::heuristic::SharedGoal) for `goal`).
+    pub fn search_with(
+        &self,
+        init: &State,
+        goal: &Goal,
+        options: &SearchOptions,
+        heuristic: &mut dyn crate::heuristic::Heuristic,
+    ) -> SearchResult {
+        self.search_evaluating(init, goal, options, Some(heuristic))
+    }
+
+    fn search_evaluating(
+        &self,
+        init: &State,
+        goal: &Goal,
+        options: &SearchOptions,
+        heuristic: Option<&mut dyn crate::heuristic::Heuristic>,
+    ) -> SearchResult {
+        let (task, relaxed, successors, cache) =
+            (&self.task, &self.relaxed, &self.successors, Some(&self.pruning));
+        search::search(task, relaxed, successors, cache, init, goal, options, heuristic)
+    }
+
+    /// `goals`, to be searched from `init` with h_FF of real costs sharing each state's
+    /// exploration ([`SharedGoals`](crate::heuristic::SharedGoals)).
+    pub fn shared_goals(&self, init: &State, goals: Vec<Goal>) -> crate::heuristic::SharedGoals {
+        let combined = crate::heuristic::SharedGoals::combined(&goals);
+        let relaxed =
+            search::relaxation_for(&self.task, &self.relaxed, Some(&self.pruning), init, &combined, false);
+        crate::heuristic::SharedGoals::new(relaxed, goals)
     }
 }

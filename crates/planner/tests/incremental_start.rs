@@ -72,23 +72,7 @@ fn same_values(g: &Grounded, goal: &Goal, states: &[State]) -> (usize, usize) {
 
 #[wasm_bindgen_test(unsupported = test)]
 fn in_the_restaurant_and_the_home() {
-    for (domain, problem, goals) in [
-        (
-            file!("domains/restaurant/domain.pddl"),
-            file!("tests/fixtures/restaurant/food-on-stove.pddl"),
-            ["(exists (?b - bowl) (and (contains ?b pasta) (contains ?b sauce)))", "(not (dirty pan1))"],
-        ),
-        (
-            file!("domains/restaurant/domain.pddl"),
-            file!("tests/fixtures/restaurant/pan-on-high-shelf.pddl"),
-            ["(exists (?p - pan) (at ?p stove))", "(and (not (dirty pan1)) (not (dirty pan2)))"],
-        ),
-        (
-            file!("domains/home/domain.pddl"),
-            file!("tests/fixtures/home/clear-sofa-seed3.pddl"),
-            ["(at wrapper bin)", "(and (at apple fridge) (at mug1 shelf))"],
-        ),
-    ] {
+    for (domain, problem, goals) in world_tasks_with_goals!() {
         let g = grounded(domain, problem);
         let states = states(&g, 3, 120);
         assert!(states.len() > 300, "{}", g.problem().name);
@@ -110,23 +94,11 @@ fn in_the_restaurant_and_the_home() {
 
 #[wasm_bindgen_test(unsupported = test)]
 fn in_ipc_tasks_with_conditional_effects_and_costs() {
-    let [gripper, blocks, miconic, elevators] = four_ipc_tasks!();
-    let transport = (
-        file!("tests/ipc/transport-opt08-strips/domain.pddl"),
-        file!("tests/ipc/transport-opt08-strips/p01.pddl"),
-    );
-    let parcprinter = (
-        file!("tests/ipc/parcprinter-opt11-strips/p01-domain.pddl"),
-        file!("tests/ipc/parcprinter-opt11-strips/p01.pddl"),
-    );
-    for ((domain, problem), starts_from_what_changed) in [
-        (gripper, true),
-        (blocks, true),
-        (miconic, true),
-        (transport, true),
-        (elevators, false),
-        (parcprinter, false),
-    ] {
+    // Elevators has operators of cost 0 and parcprinter costs too large for the bucket queue.
+    let starts_from_what_changed = [true, true, true, false, true, false];
+    for ((domain, problem), starts_from_what_changed) in
+        six_ipc_tasks!().into_iter().zip(starts_from_what_changed)
+    {
         let g = grounded(domain, problem);
         let (open, incremental) = same_values(&g, g.goal(), &states(&g, 3, 100));
         assert!(open > 0, "{}", g.problem().name);

@@ -46,7 +46,7 @@ fn same_searches(g: &Grounded, starts: &[State], goals: &[Goal]) -> usize {
             for (j, goal) in goals.iter().enumerate() {
                 for options in &portfolio() {
                     let cached = g.search(start, goal, options);
-                    let fresh = search(task, &relaxed, &successors, None, start, goal, options);
+                    let fresh = search(task, &relaxed, &successors, None, start, goal, options, None);
                     let at = format!("round {round}, start {i}, goal {j}, {:?}", options.algorithm);
                     assert_eq!(cached.outcome, fresh.outcome, "{at}");
                     let counts = |r: &courtesy_planner::SearchResult| {

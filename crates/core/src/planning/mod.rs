@@ -5,11 +5,13 @@
 use crate::error::CoreError;
 use crate::world::task::Task;
 use crate::world::World;
+use courtesy_planner::heuristic::{SharedFF, SharedGoal};
 use courtesy_planner::{
     Algorithm, Cost, Goal, Grounded, HeuristicKind, OpId, Outcome, PairReachability, Plan, SearchOptions,
     State,
 };
 use serde::{Deserialize, Serialize};
+use std::cell::RefCell;
 use std::time::Duration;
 
 /// What one `help-*` action costs, in tenths of a second (100 s, the paper's; the domains
@@ -177,6 +179,30 @@ pub fn plan_with_effort(
     goal: &Goal,
     portfolio: &[SearchOptions],
 ) -> (Result<Plan, Failure>, SearchEffort) {
+    plan_stages(grounded, state, goal, portfolio, None)
+}
+
+/// [`plan_with_effort`] for goal `k` of the goals that `shared` evaluates from `state`: the
+/// portfolio's weighted A* stages with h_FF of real costs read its values, which are that
+/// h_FF's (a state is explored once for all the goals), so the plan and the effort are the
+/// same as without it.
+pub fn plan_with_effort_shared(
+    grounded: &Grounded,
+    state: &State,
+    (shared, k): (&RefCell<SharedFF<'_>>, usize),
+    portfolio: &[SearchOptions],
+) -> (Result<Plan, Failure>, SearchEffort) {
+    let goals = shared.borrow().goals();
+    plan_stages(grounded, state, &goals[k], portfolio, Some((shared, k)))
+}
+
+fn plan_stages(
+    grounded: &Grounded,
+    state: &State,
+    goal: &Goal,
+    portfolio: &[SearchOptions],
+    shared: Option<(&RefCell<SharedFF<'_>>, usize)>,
+) -> (Result<Plan, Failure>, SearchEffort) {
     let mut effort = SearchEffort::default();
     if goal.holds(state) {
         return (Ok(Plan::default()), effort);
@@ -192,7 +218,16 @@ pub fn plan_with_effort(
         if stage == 1 && pairs_unreachable(grounded, state, goal) {
             return (Err(Failure::Unsolvable), effort);
         }
-        let result = grounded.search(state, goal, options);
+        // A* reads no preferred operators, which the shared values do not give.
+        let shares = options.algorithm == Algorithm::Astar
+            && options.heuristic == HeuristicKind::FF
+            && !options.unit_cost_heuristic;
+        let result = match shared.filter(|_| shares) {
+            Some((shared, goal_index)) => {
+                grounded.search_with(state, goal, options, &mut SharedGoal { shared, goal: goal_index })
+            }
+            None => grounded.search(state, goal, options),
+        };
         effort.expanded += result.stats.expanded;
         effort.evaluated += result.stats.evaluated;
         match result.outcome {

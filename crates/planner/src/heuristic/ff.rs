@@ -11,10 +11,7 @@ use crate::task::{Cost, FactId, Goal, OpId, Task};
 pub struct FF<'t> {
     task: &'t Task,
     exploration: RelaxedExploration<'t>,
-    in_plan: Vec<bool>,
-    marked: Vec<bool>,
-    plan: Vec<OpId>,
-    touched: Vec<FactId>,
+    plan: RelaxedPlan,
     preferred: Vec<OpId>,
 }
 
@@ -24,10 +21,7 @@ impl<'t> FF<'t> {
         FF {
             task,
             exploration: RelaxedExploration::new(relaxed, goal, Combine::Add),
-            in_plan: vec![false; task.operators.len()],
-            marked: vec![false; 2 * task.num_facts()],
-            plan: Vec::new(),
-            touched: Vec::new(),
+            plan: RelaxedPlan::new(task),
             preferred: Vec::new(),
         }
     }
@@ -43,12 +37,51 @@ impl<'t> FF<'t> {
 impl Heuristic for FF<'_> {
     fn evaluate(&mut self, state: &State) -> Option<Cost> {
         self.preferred.clear();
-        let goal = self.exploration.goal;
-        if goal.holds(state) {
+        if self.exploration.goal.holds(state) {
             return Some(0);
         }
         self.exploration.explore(state);
         let (alt, _) = self.exploration.best_alternative()?;
+        Some(self.plan.extract(self.task, &self.exploration, alt, state, Some(&mut self.preferred)))
+    }
+
+    fn preferred(&self) -> &[OpId] {
+        &self.preferred
+    }
+}
+
+/// The working memory of relaxed plan extraction, reused between evaluations: which operators
+/// the plan has and which facts were marked.
+pub(crate) struct RelaxedPlan {
+    in_plan: Vec<bool>,
+    marked: Vec<bool>,
+    plan: Vec<OpId>,
+    touched: Vec<FactId>,
+    stack: Vec<FactId>,
+}
+
+impl RelaxedPlan {
+    pub(crate) fn new(task: &Task) -> RelaxedPlan {
+        RelaxedPlan {
+            in_plan: vec![false; task.operators.len()],
+            marked: vec![false; 2 * task.num_facts()],
+            plan: Vec::new(),
+            touched: Vec::new(),
+            stack: Vec::new(),
+        }
+    }
+
+    /// The cost of the relaxed plan that `exploration`'s best supporters give goal alternative
+    /// `alt` from `state` (each operator counted once); with `preferred`, its operators that
+    /// apply in `state` go there, in increasing order.
+    pub(crate) fn extract(
+        &mut self,
+        task: &Task,
+        exploration: &RelaxedExploration<'_>,
+        alt: usize,
+        state: &State,
+        preferred: Option<&mut Vec<OpId>>,
+    ) -> Cost {
         for &o in &self.plan {
             self.in_plan[o as usize] = false;
         }
@@ -57,34 +90,31 @@ impl Heuristic for FF<'_> {
         }
         self.plan.clear();
         self.touched.clear();
-        let relaxed = self.exploration.relaxed;
-        let mut stack: Vec<FactId> = self.exploration.goal_facts[alt].clone();
+        let relaxed = exploration.relaxed;
+        self.stack.clear();
+        self.stack.extend_from_slice(&exploration.goal_facts[alt]);
         let mut h: Cost = 0;
-        while let Some(f) = stack.pop() {
+        while let Some(f) = self.stack.pop() {
             if relaxed.holds(state, f) || self.marked[f as usize] {
                 continue;
             }
             self.marked[f as usize] = true;
             self.touched.push(f);
-            let u = self.exploration.reached_by[f as usize];
+            let u = exploration.reached_by[f as usize];
             let op = relaxed.op[u as usize];
             if !self.in_plan[op as usize] {
                 self.in_plan[op as usize] = true;
                 self.plan.push(op);
-                h = h.saturating_add(self.task.operators[op as usize].cost);
+                h = h.saturating_add(task.operators[op as usize].cost);
             }
-            stack.extend_from_slice(relaxed.pre_of(u));
+            self.stack.extend_from_slice(relaxed.pre_of(u));
         }
-        for &op in &self.plan {
-            if self.task.operators[op as usize].applicable(state) {
-                self.preferred.push(op);
-            }
+        if let Some(preferred) = preferred {
+            preferred.extend(
+                self.plan.iter().copied().filter(|&op| task.operators[op as usize].applicable(state)),
+            );
+            preferred.sort_unstable();
         }
-        self.preferred.sort_unstable();
-        Some(h)
-    }
-
-    fn preferred(&self) -> &[OpId] {
-        &self.preferred
+        h
     }
 }

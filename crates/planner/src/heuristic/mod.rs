@@ -4,10 +4,12 @@
 mod blind;
 mod ff;
 mod relaxed;
+mod shared;
 
 pub use blind::Blind;
 pub use ff::FF;
 pub use relaxed::{goal_relevant, max_relaxed_cost, Combine, RelaxedExploration, RelaxedTask};
+pub use shared::{SharedFF, SharedGoal, SharedGoals};
 
 use crate::state::State;
 use crate::task::{Cost, Goal, OpId, Task};

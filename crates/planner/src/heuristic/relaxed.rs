@@ -397,6 +397,75 @@ pub struct RelaxedExploration<'t> {
     /// What the last exploration started from, kept so that the next one can start from the
     /// facts that changed; `None` when the start is settled from the queue.
     start: Option<Start>,
+    /// When the goal's alternatives are those of several goals ([`RelaxedExploration::for_goals`]):
+    /// which are whose, and where each goal's own exploration would have stopped.
+    groups: Option<Groups>,
+}
+
+/// The goals of an exploration for several goals at once: goal k's alternatives are
+/// `first[k]..first[k + 1]` of the exploration's, and during an exploration `open[k]` of them
+/// are unsettled, `best[k]` is the value of its best settled one, and `done[k]` says whether
+/// its own exploration would have stopped by now. The exploration stops once goal `target`'s
+/// would have.
+#[derive(Debug, Clone)]
+struct Groups {
+    first: Vec<u32>,
+    goal_of: Vec<u32>,
+    open: Vec<u32>,
+    best: Vec<Cost>,
+    done: Vec<bool>,
+    target: usize,
+}
+
+impl Groups {
+    fn new(first: Vec<u32>) -> Groups {
+        let goals = first.len() - 1;
+        let goal_of = (0..goals as u32)
+            .flat_map(|k| (first[k as usize]..first[k as usize + 1]).map(move |_| k))
+            .collect();
+        Groups {
+            first,
+            goal_of,
+            open: vec![0; goals],
+            best: vec![INFINITE; goals],
+            done: vec![true; goals],
+            target: 0,
+        }
+    }
+
+    /// Sets each goal up as a one-goal exploration starts: its non-empty alternatives open, and
+    /// its bound 0 if one is empty; a goal with no alternative, or none open, is done already.
+    fn start(&mut self, goal_facts: &[Vec<FactId>]) {
+        for k in 0..self.open.len() {
+            let alternatives = &goal_facts[self.first[k] as usize..self.first[k + 1] as usize];
+            let open = alternatives.iter().filter(|alt| !alt.is_empty()).count();
+            self.open[k] = open as u32;
+            self.best[k] = if open < alternatives.len() { 0 } else { INFINITE };
+            self.done[k] = open == 0;
+        }
+    }
+
+    /// Marks done every goal whose own exploration would stop at a fact of cost `c` (its best
+    /// settled alternative is cheaper); returns the lowest bound of the goals left.
+    fn pass(&mut self, c: Cost) -> Cost {
+        let mut lowest = INFINITE;
+        for k in 0..self.open.len() {
+            if self.done[k] {
+                continue;
+            }
+            if c > self.best[k] {
+                self.done[k] = true;
+            } else {
+                lowest = lowest.min(self.best[k]);
+            }
+        }
+        lowest
+    }
+
+    /// Whether the exploration has gone as far as the target goal's own.
+    fn target_done(&self) -> bool {
+        self.done[self.target]
+    }
 }
 
 /// The adds of each unary operator, `add[start[u]..start[u + 1]]`.
@@ -463,6 +532,7 @@ impl<'t> RelaxedExploration<'t> {
             effects: Effects::that_matter(relaxed, &goal_literals),
             goal_literals,
             start: Some(Start::default()),
+            groups: None,
             fact_cost: vec![INFINITE; size],
             reached_by: vec![u32::MAX; size],
             pending: vec![Pending::default(); relaxed.op.len()],
@@ -475,6 +545,27 @@ impl<'t> RelaxedExploration<'t> {
             goal_facts,
             alternatives_of,
         }
+    }
+
+    /// One exploration for several goals at once: `goals`' alternatives are those of goal k
+    /// for k in `first[k]..first[k + 1]` (`first` starts at 0 and ends at their count).
+    /// [`explore_for`](Self::explore_for) goal k explores until k's own exploration
+    /// ([`new`](Self::new) with that goal) would have stopped; every goal whose own would have
+    /// stopped by then ([`goal_done`](Self::goal_done)) then has the costs, best supporters and
+    /// best alternative ([`best_alternative_of`](Self::best_alternative_of)) that its own
+    /// gives: the facts it settled are settled at the same costs in the same order (a fact
+    /// that matters only to another goal fires only operators that matter only to that one),
+    /// and a settled fact's cost and supporter never change afterwards.
+    pub fn for_goals(relaxed: &'t RelaxedTask, goals: &'t Goal, first: Vec<u32>, combine: Combine) -> Self {
+        assert!(
+            first.first() == Some(&0)
+                && first.last() == Some(&(goals.alternatives.len() as u32))
+                && first.windows(2).all(|w| w[0] <= w[1]),
+            "the goals' alternatives must cover the goal's, in order"
+        );
+        let mut e = Self::new(relaxed, goals, combine);
+        e.groups = Some(Groups::new(first));
+        e
     }
 
     /// The exploration as it was before it started from what changed and followed only the
@@ -490,17 +581,45 @@ impl<'t> RelaxedExploration<'t> {
     /// exploration stops once every goal alternative is settled, or once the costs being settled
     /// exceed the value of the best settled alternative (no other can then beat or tie it, and
     /// every fact its relaxed plan needs is settled). With no goal alternatives it explores all.
+    /// An exploration [`for_goals`](Self::for_goals) goes as far as its first goal's would.
     pub fn explore(&mut self, state: &State) {
-        match self.combine {
-            Combine::Add => self.explore_combining::<true>(state),
-            Combine::Max => self.explore_combining::<false>(state),
+        if let Some(groups) = self.groups.as_mut() {
+            groups.target = 0;
+        }
+        self.explore_combined(state);
+    }
+
+    /// [`explore`](Self::explore) of an exploration [`for_goals`](Self::for_goals), as far as
+    /// goal `k`'s own exploration would go.
+    pub fn explore_for(&mut self, state: &State, k: usize) {
+        if let Some(groups) = self.groups.as_mut() {
+            assert!(k < groups.open.len(), "goal {k} of {}", groups.open.len());
+            groups.target = k;
+        }
+        self.explore_combined(state);
+    }
+
+    /// Whether goal `k`'s own exploration would have stopped by where the last one did (with
+    /// no goals, whether it explored at all).
+    pub fn goal_done(&self, k: usize) -> bool {
+        self.groups.as_ref().is_none_or(|g| g.done[k])
+    }
+
+    fn explore_combined(&mut self, state: &State) {
+        match (self.combine, self.groups.is_some()) {
+            (Combine::Add, false) => self.explore_combining::<true, false>(state),
+            (Combine::Max, false) => self.explore_combining::<false, false>(state),
+            (Combine::Add, true) => self.explore_combining::<true, true>(state),
+            (Combine::Max, true) => self.explore_combining::<false, true>(state),
         }
     }
 
     /// [`explore`](Self::explore) with the combination fixed at compile time (`ADD`: h_add,
     /// else h_max), and the working vectors borrowed apart, so that the inner loop over an
     /// operator's watchers keeps them in registers: it is where most planning time goes.
-    fn explore_combining<const ADD: bool>(&mut self, state: &State) {
+    /// `GROUPS`: for several goals ([`for_goals`](Self::for_goals)), stopping once each goal's
+    /// own exploration would have.
+    fn explore_combining<const ADD: bool, const GROUPS: bool>(&mut self, state: &State) {
         let r = self.relaxed;
         let incremental = self.starts_from_what_changed(state);
         let RelaxedExploration {
@@ -514,6 +633,7 @@ impl<'t> RelaxedExploration<'t> {
             goal_literals,
             effects,
             start,
+            groups,
             ..
         } = self;
         // Slices, not vectors: a store through one vector's buffer would otherwise make the
@@ -530,6 +650,13 @@ impl<'t> RelaxedExploration<'t> {
         let stops = !goal_facts.is_empty();
         let mut open_alternatives = goal_facts.iter().filter(|alt| !alt.is_empty()).count();
         let mut best_settled = if open_alternatives < goal_facts.len() { 0 } else { INFINITE };
+        // With groups, `best_settled` is the lowest bound of the goals not done.
+        if GROUPS {
+            if let Some(groups) = groups.as_mut() {
+                groups.start(goal_facts);
+                best_settled = groups.pass(0);
+            }
+        }
         match start.as_mut().filter(|_| incremental) {
             // What settling the start's facts from the queue would leave, without the queue:
             // each operator's count of false preconditions, kept from the last start and
@@ -566,18 +693,38 @@ impl<'t> RelaxedExploration<'t> {
             if c > fact_cost[f as usize] {
                 continue;
             }
-            if stops && c > best_settled {
+            if GROUPS {
+                if c > best_settled {
+                    if let Some(groups) = groups.as_mut() {
+                        best_settled = groups.pass(c);
+                        if groups.target_done() {
+                            break;
+                        }
+                    }
+                }
+            } else if stops && c > best_settled {
                 break;
             }
             for &a in &alternatives_of[f as usize] {
                 let left = &mut unsettled[a as usize];
                 *left -= 1;
                 if *left == 0 {
-                    open_alternatives -= 1;
-                    best_settled = best_settled.min(value_of(&goal_facts[a as usize], fact_cost, ADD));
+                    let value = value_of(&goal_facts[a as usize], fact_cost, ADD);
+                    if GROUPS {
+                        if let Some(groups) = groups.as_mut() {
+                            settle_in_group(groups, a, value, &mut best_settled);
+                        }
+                    } else {
+                        open_alternatives -= 1;
+                        best_settled = best_settled.min(value);
+                    }
                 }
             }
-            if stops && open_alternatives == 0 {
+            if GROUPS {
+                if groups.as_ref().is_none_or(Groups::target_done) {
+                    break;
+                }
+            } else if stops && open_alternatives == 0 {
                 break;
             }
             for &u in r.watchers(f) {
@@ -589,6 +736,11 @@ impl<'t> RelaxedExploration<'t> {
                     relax(effects.of(u), u, cost, fact_cost, reached_by, queue);
                 }
             }
+        }
+        // The queue ran dry before the target's exploration would have stopped: every goal's
+        // costs are final, as its own exploration would have found them.
+        if let Some(groups) = groups.as_mut().filter(|g| GROUPS && !g.target_done()) {
+            groups.done.fill(true);
         }
     }
 
@@ -623,8 +775,21 @@ impl<'t> RelaxedExploration<'t> {
     /// The value of each goal alternative after [`explore`](Self::explore); the best one's index.
     /// Alternatives left unsettled by an early stop have tentative costs above the best.
     pub fn best_alternative(&self) -> Option<(usize, Cost)> {
+        self.best_among(0..self.goal_facts.len())
+    }
+
+    /// [`best_alternative`](Self::best_alternative) among goal `k`'s alternatives, of an
+    /// exploration [`for_goals`](Self::for_goals) (of one made by [`new`](Self::new), among all).
+    pub fn best_alternative_of(&self, k: usize) -> Option<(usize, Cost)> {
+        match &self.groups {
+            Some(g) => self.best_among(g.first[k] as usize..g.first[k + 1] as usize),
+            None => self.best_alternative(),
+        }
+    }
+
+    fn best_among(&self, alternatives: std::ops::Range<usize>) -> Option<(usize, Cost)> {
         let mut best: Option<(usize, Cost)> = None;
-        for i in 0..self.goal_facts.len() {
+        for i in alternatives {
             let v = self.alternative_value(i);
             if v != INFINITE && best.is_none_or(|(_, b)| v < b) {
                 best = Some((i, v));
@@ -700,6 +865,22 @@ fn relax(
             reached_by[f as usize] = u;
             queue.push(cost, f);
         }
+    }
+}
+
+/// Alternative `a` of a group's goal is settled at `value`: the goal's bound falls to it, and
+/// the goal is done once none of its alternatives is open.
+fn settle_in_group(groups: &mut Groups, a: u32, value: Cost, lowest: &mut Cost) {
+    let k = groups.goal_of[a as usize] as usize;
+    if groups.done[k] {
+        return;
+    }
+    groups.best[k] = groups.best[k].min(value);
+    groups.open[k] -= 1;
+    if groups.open[k] == 0 {
+        groups.done[k] = true;
+    } else {
+        *lowest = (*lowest).min(groups.best[k]);
     }
 }
 

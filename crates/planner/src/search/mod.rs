@@ -353,8 +353,23 @@ impl Limits {
     }
 }
 
+/// The relaxation a search from `init` to `goal` evaluates its heuristic on (with `unit_costs`,
+/// every operator costing 1).
+pub(crate) fn relaxation_for(
+    task: &Task,
+    relaxed: &crate::heuristic::RelaxedTask,
+    cache: Option<&PruningCache>,
+    init: &State,
+    goal: &crate::task::Goal,
+    unit_costs: bool,
+) -> std::sync::Arc<crate::heuristic::RelaxedTask> {
+    pruning::prune(cache, task, relaxed, init, goal, unit_costs).relaxed
+}
+
 /// Searches `task` from `init` to `goal`, with the pruning that `cache` (if any) keeps from
-/// earlier searches.
+/// earlier searches, evaluating `heuristic` if given (it must equal the one `options` names on
+/// every state: a [`SharedGoal`](crate::heuristic::SharedGoal) for `goal`), else the one
+/// `options` names.
 ///
 /// Operators that cannot apply in any state reachable from `init` (relaxed reachability: e.g.
 /// another robot's actions while one robot acts) are left out of the search when that leaves out
@@ -362,6 +377,7 @@ impl Limits {
 /// the heuristic's relaxation keeps only the reachable operators that matter to `goal`
 /// ([`goal_relevant`](crate::heuristic::goal_relevant)): the same heuristic values from fewer
 /// operators.
+#[allow(clippy::too_many_arguments)]
 pub fn search(
     task: &Task,
     relaxed: &crate::heuristic::RelaxedTask,
@@ -370,6 +386,7 @@ pub fn search(
     init: &State,
     goal: &crate::task::Goal,
     options: &SearchOptions,
+    heuristic: Option<&mut dyn Heuristic>,
 ) -> SearchResult {
     let start = Instant::now();
     let unit_costs = options.unit_cost_heuristic;
@@ -387,13 +404,15 @@ pub fn search(
     let outcome = if goal.alternatives.is_empty() {
         Outcome::Unsolvable
     } else {
-        let mut h: Box<dyn Heuristic + '_> = options.heuristic.build(task, relaxed, goal);
+        let mut own: Option<Box<dyn Heuristic + '_>> = None;
+        let h: &mut dyn Heuristic = match heuristic {
+            Some(h) => h,
+            None => own.insert(options.heuristic.build(task, relaxed, goal)).as_mut(),
+        };
         match options.algorithm {
-            Algorithm::Astar => {
-                astar::run(&mut space, h.as_mut(), init, goal, &mut limits, options.weight.max(1))
-            }
-            Algorithm::Gbfs => gbfs::run(&mut space, h.as_mut(), init, goal, &mut limits),
-            Algorithm::LazyGbfs => lazy::run(&mut space, h.as_mut(), init, goal, &mut limits),
+            Algorithm::Astar => astar::run(&mut space, h, init, goal, &mut limits, options.weight.max(1)),
+            Algorithm::Gbfs => gbfs::run(&mut space, h, init, goal, &mut limits),
+            Algorithm::LazyGbfs => lazy::run(&mut space, h, init, goal, &mut limits),
         }
     };
     let mut stats = space.stats;

@@ -30,6 +30,50 @@ macro_rules! four_ipc_tasks {
     };
 }
 
+/// [`four_ipc_tasks`] and two more, as (domain, problem) texts: transport (action costs) and
+/// parcprinter (costs too large for the relaxed exploration's bucket queue).
+#[macro_export]
+macro_rules! six_ipc_tasks {
+    () => {{
+        let [gripper, blocks, miconic, elevators] = four_ipc_tasks!();
+        let transport = (
+            file!("tests/ipc/transport-opt08-strips/domain.pddl"),
+            file!("tests/ipc/transport-opt08-strips/p01.pddl"),
+        );
+        let parcprinter = (
+            file!("tests/ipc/parcprinter-opt11-strips/p01-domain.pddl"),
+            file!("tests/ipc/parcprinter-opt11-strips/p01.pddl"),
+        );
+        [gripper, blocks, miconic, elevators, transport, parcprinter]
+    }};
+}
+
+/// Two restaurant problems and a home problem, as (domain, problem, goals) texts, with two
+/// goals each besides the problem's own: negative preconditions, costs and disjunctive goals.
+/// A macro, so that `file!` resolves from the test file.
+#[macro_export]
+macro_rules! world_tasks_with_goals {
+    () => {
+        [
+            (
+                file!("domains/restaurant/domain.pddl"),
+                file!("tests/fixtures/restaurant/food-on-stove.pddl"),
+                ["(exists (?b - bowl) (and (contains ?b pasta) (contains ?b sauce)))", "(not (dirty pan1))"],
+            ),
+            (
+                file!("domains/restaurant/domain.pddl"),
+                file!("tests/fixtures/restaurant/pan-on-high-shelf.pddl"),
+                ["(exists (?p - pan) (at ?p stove))", "(and (not (dirty pan1)) (not (dirty pan2)))"],
+            ),
+            (
+                file!("domains/home/domain.pddl"),
+                file!("tests/fixtures/home/clear-sofa-seed3.pddl"),
+                ["(at wrapper bin)", "(and (at apple fridge) (at mug1 shelf))"],
+            ),
+        ]
+    };
+}
+
 /// The grounded task of a domain and a problem given as text.
 pub fn grounded(domain: &str, problem: &str) -> Grounded {
     let d = parse_domain(&Source::new("domain", domain)).unwrap();
