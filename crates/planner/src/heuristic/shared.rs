@@ -71,7 +71,6 @@ impl SharedGoals {
             values: FxHashMap::default(),
             wanted: vec![true; self.goals.len()],
             explorations: 0,
-            calls: 0,
         }
     }
 }
@@ -88,7 +87,6 @@ pub struct SharedFF<'s> {
     /// Whether a search may still ask for goal k; the others' values are not computed.
     wanted: Vec<bool>,
     explorations: u64,
-    calls: u64,
 }
 
 impl<'s> SharedFF<'s> {
@@ -100,7 +98,6 @@ impl<'s> SharedFF<'s> {
     /// h_FF of goal `k` at `state`: what [`FF`](super::FF) for that goal gives, from this
     /// state's exploration if an earlier evaluation made it.
     pub fn evaluate(&mut self, k: usize, state: &State) -> Option<Cost> {
-        self.calls += 1;
         if self.goals[k].holds(state) {
             return Some(0);
         }
@@ -148,8 +145,8 @@ impl<'s> SharedFF<'s> {
 
     /// How many explorations it has made (each served every goal wanted then), and how many
     /// states it keeps values for.
-    pub fn counts(&self) -> (u64, usize, u64) {
-        (self.explorations, self.values.len(), self.calls)
+    pub fn counts(&self) -> (u64, usize) {
+        (self.explorations, self.values.len())
     }
 }
 
