@@ -379,7 +379,10 @@ pub struct RelaxedExploration<'t> {
     pub(crate) goal: &'t Goal,
     combine: Combine,
     pub(crate) fact_cost: Vec<Cost>,
-    /// The unary operator that first reached each fact at its final cost (h_add's best supporter).
+    /// The unary operator that first reached each fact at its final cost (h_add's best
+    /// supporter). Meaningful only for the facts the last exploration gave a finite cost and
+    /// that do not hold in its state: every such cost was set together with its supporter
+    /// (`relax`), so the other entries are left from earlier explorations, not cleared.
     pub(crate) reached_by: Vec<u32>,
     /// Per unary operator, what its preconditions have left and what they have cost so far.
     pending: Vec<Pending>,
@@ -640,7 +643,6 @@ impl<'t> RelaxedExploration<'t> {
         // compiler reload every other vector's pointer and length on each watcher visited.
         let (fact_cost, reached_by, pending) =
             (fact_cost.as_mut_slice(), reached_by.as_mut_slice(), pending.as_mut_slice());
-        reached_by.fill(u32::MAX);
         queue.clear();
         let n = r.num_facts;
         start_costs(fact_cost, state, n);
