@@ -10,7 +10,7 @@
 mod common;
 
 use common::{grounded, next_random, random_walk};
-use courtesy_planner::heuristic::{Heuristic, RelaxedTask, SharedGoal, FF};
+use courtesy_planner::heuristic::{Combine, Heuristic, RelaxedExploration, RelaxedTask, SharedGoal, FF};
 use courtesy_planner::{Algorithm, Conjunction, Goal, Grounded, SearchOptions, State};
 use std::cell::RefCell;
 use wasm_bindgen_test::*;
@@ -72,6 +72,44 @@ fn same_values(g: &Grounded, goals: &[Goal], states: &[State]) -> (u64, usize) {
     (values.counts().0, asked)
 }
 
+/// One exploration for all `goals` against each goal's own, with h_add and h_max: after
+/// exploring for goal k, every goal it reports done has the best alternative (and value) its own
+/// exploration gives. Returns how many of the explorations for several goals started from what
+/// changed, and how many could have (at states where no goal holds).
+fn same_best_alternatives(g: &Grounded, goals: &[Goal], states: &[State]) -> (usize, usize) {
+    let relaxed = RelaxedTask::new(g.task());
+    let combined = Goal { alternatives: goals.iter().flat_map(|goal| goal.alternatives.clone()).collect() };
+    let mut first = vec![0u32];
+    for goal in goals {
+        first.push(first.last().unwrap() + goal.alternatives.len() as u32);
+    }
+    let (mut incremental, mut explored) = (0, 0);
+    for combine in [Combine::Add, Combine::Max] {
+        let mut all = RelaxedExploration::for_goals(&relaxed, &combined, first.clone(), combine);
+        let mut own: Vec<_> =
+            goals.iter().map(|goal| RelaxedExploration::new(&relaxed, goal, combine)).collect();
+        for (i, state) in states.iter().enumerate() {
+            let k = i % goals.len();
+            if !goals.iter().any(|goal| goal.holds(state)) {
+                incremental += usize::from(all.starts_from_what_changed(state));
+                explored += 1;
+            }
+            all.explore_for(state, k);
+            assert!(all.goal_done(k), "goal {k} at state {i}: not explored as far as its own");
+            for (j, own) in own.iter_mut().enumerate().filter(|(j, _)| all.goal_done(*j)) {
+                own.explore(state);
+                let mine = own.best_alternative().map(|(alt, v)| (alt + first[j] as usize, v));
+                assert_eq!(
+                    all.best_alternative_of(j),
+                    mine,
+                    "{combine:?}, goal {j} after goal {k}, state {i}"
+                );
+            }
+        }
+    }
+    (incremental, explored)
+}
+
 /// Each goal searched by weighted A* from the start, with its own h_FF and with the shared
 /// values, goal after goal as focused sampling plans its proxies: the same outcome and counts.
 fn same_searches(g: &Grounded, goals: &[Goal]) {
@@ -101,7 +139,22 @@ fn check(domain: &str, problem: &str, extra: &[&str]) -> (u64, usize) {
     }
     assert!(goals.len() >= 3, "{}: too few goals", g.problem().name);
     same_searches(&g, &goals);
-    same_values(&g, &goals, &states(&g, 60))
+    let states = states(&g, 60);
+    let (incremental, could) = same_best_alternatives(&g, &goals, &states);
+    if incremental == 0 && could > 0 {
+        // Where no exploration may start from what changed (operators of cost 0, or costs past
+        // the bucket queue), the task says so.
+        let relaxed = RelaxedTask::new(g.task());
+        let own = RelaxedExploration::new(&relaxed, &goals[0], Combine::Add);
+        assert!(
+            !states
+                .iter()
+                .any(|s| !goals.iter().any(|goal| goal.holds(s)) && own.starts_from_what_changed(s)),
+            "{}: a goal's own exploration starts from what changed, the shared one never",
+            g.problem().name
+        );
+    }
+    same_values(&g, &goals, &states)
 }
 
 #[wasm_bindgen_test(unsupported = test)]

@@ -100,6 +100,12 @@ impl RelaxedPlan {
             }
             self.marked[f as usize] = true;
             self.touched.push(f);
+            // Supporters are not cleared between explorations: only those of facts reached and
+            // not holding are this exploration's.
+            debug_assert!(
+                exploration.fact_cost[f as usize] != super::relaxed::INFINITE,
+                "fact {f} unreached"
+            );
             let u = exploration.reached_by[f as usize];
             let op = relaxed.op[u as usize];
             if !self.in_plan[op as usize] {

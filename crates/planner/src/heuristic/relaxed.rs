@@ -554,9 +554,10 @@ impl<'t> RelaxedExploration<'t> {
     /// for k in `first[k]..first[k + 1]` (`first` starts at 0 and ends at their count).
     /// [`explore_for`](Self::explore_for) goal k explores until k's own exploration
     /// ([`new`](Self::new) with that goal) would have stopped; every goal whose own would have
-    /// stopped by then ([`goal_done`](Self::goal_done)) then has the costs, best supporters and
-    /// best alternative ([`best_alternative_of`](Self::best_alternative_of)) that its own
-    /// gives: the facts it settled are settled at the same costs in the same order (a fact
+    /// stopped by then ([`goal_done`](Self::goal_done)) then has the best alternative
+    /// ([`best_alternative_of`](Self::best_alternative_of)) and, for every fact its h_FF reads,
+    /// the cost and best supporter that its own gives (other facts' costs, and
+    /// [`reached`](Self::reached), may differ): the facts its own settles are settled at the same costs in the same order (a fact
     /// that matters only to another goal fires only operators that matter only to that one),
     /// and a settled fact's cost and supporter never change afterwards.
     pub fn for_goals(relaxed: &'t RelaxedTask, goals: &'t Goal, first: Vec<u32>, combine: Combine) -> Self {
@@ -602,8 +603,8 @@ impl<'t> RelaxedExploration<'t> {
         self.explore_combined(state);
     }
 
-    /// Whether goal `k`'s own exploration would have stopped by where the last one did (with
-    /// no goals, whether it explored at all).
+    /// Whether goal `k`'s own exploration would have stopped by where the last one did (always,
+    /// for an exploration of one goal).
     pub fn goal_done(&self, k: usize) -> bool {
         self.groups.as_ref().is_none_or(|g| g.done[k])
     }
@@ -902,6 +903,8 @@ fn value_of(facts: &[FactId], fact_cost: &[Cost], add: bool) -> Cost {
 
 impl Heuristic for RelaxedExploration<'_> {
     fn evaluate(&mut self, state: &State) -> Option<Cost> {
+        // The best over several goals' alternatives is no goal's value.
+        debug_assert!(self.groups.is_none(), "an exploration for several goals is no heuristic");
         if self.goal.holds(state) {
             return Some(0);
         }

@@ -2,8 +2,8 @@
 //!
 //! Searches from one start for goals that differ in a literal or two (focused sampling's
 //! proxies: the task's goal and one object's place) meet many of the same states: measured on
-//! the restaurant's three-robot courteous steps, 39% of their evaluations were of a state
-//! that another of the step's searches had evaluated for its own goal. A relaxed exploration's
+//! the restaurant's three-robot courteous steps, 33% of their evaluations were of a state
+//! that another of the step's searches had evaluated for another goal. A relaxed exploration's
 //! costs and best supporters do not depend on the goal, only where it stops does, so one
 //! exploration that runs until each goal's own would have stopped
 //! ([`RelaxedExploration::for_goals`]) gives every goal the h_FF its own gives, and
