@@ -433,7 +433,7 @@ fn searched_at_once<T: Sync>(
         let goals = grounded.shared_goals(start, goals);
         let shared = RefCell::new(goals.evaluations(grounded.task()));
         let mut k = 0;
-        let r: Vec<Searched> = items
+        return items
             .iter()
             .map(|item| {
                 if out_of_time() {
@@ -447,7 +447,6 @@ fn searched_at_once<T: Sync>(
                 }))
             })
             .collect();
-        return r;
     }
     options.workers.map(items, |item| {
         if out_of_time() {

@@ -185,6 +185,6 @@ impl Grounded {
         let combined = crate::heuristic::SharedGoals::combined(&goals);
         let relaxed =
             search::relaxation_for(&self.task, &self.relaxed, Some(&self.pruning), init, &combined, false);
-        crate::heuristic::SharedGoals::new(relaxed, goals)
+        crate::heuristic::SharedGoals::new(relaxed, combined, goals)
     }
 }

@@ -34,10 +34,11 @@ pub struct SharedGoals {
 }
 
 impl SharedGoals {
-    /// `goals`, with `relaxed`: the relaxation a search from the start would use for the
-    /// goal whose alternatives are all of theirs ([`SharedGoals::combined`]).
-    pub(crate) fn new(relaxed: Arc<RelaxedTask>, goals: Vec<Goal>) -> SharedGoals {
-        let combined = SharedGoals::combined(&goals);
+    /// `goals`, with `combined`, the goal whose alternatives are all of theirs
+    /// ([`SharedGoals::combined`]), and `relaxed`, the relaxation a search from the start
+    /// would use for it.
+    pub(crate) fn new(relaxed: Arc<RelaxedTask>, combined: Goal, goals: Vec<Goal>) -> SharedGoals {
+        debug_assert!(combined == SharedGoals::combined(&goals), "another goal than the goals' own");
         let mut first = vec![0u32];
         for g in &goals {
             first.push(first.last().copied().unwrap_or(0) + g.alternatives.len() as u32);
